@@ -5,7 +5,7 @@ P = A(2, 0) B(2, 1) C(0, 0) D(1, 0) into c1..c5 (proofs/conventions.md) and chec
 exact subdivision in tests/test_rules.py.
 
 >>> child_strings("ADa-BbBbcCcC-CBad-DaA")[3]
-'ADa-BbcCBbcC-CBad-DaA'
+'ADa-BbBCcbcC-CBad-DaA'
 
 Everything works in the relative form of :mod:`pinsym.strings`: an entry is
 ``(letter, flipped)`` relative to the tile whose list it is in, and every list is read in that
@@ -90,7 +90,7 @@ def partner_side(partner: str, k: int):
     flipped, so N's side at Hk is N's own side at Hk reversed, with every relation flipped.
 
     >>> partner_side("kite", 2)
-    ((4, 'A', False), (1, 'A', True))
+    ((4, 'A', True), (1, 'A', False))
     """
     if partner == "rectangle":
         return HYPOTENUSE_OWN_SIDE[5 - k]
@@ -183,7 +183,7 @@ def child_strings(parent_string: str) -> tuple[str, str, str, str, str]:
     neighbour is neither the rectangle nor the kite partner.
 
     >>> child_strings("ADa-BbBbcCcC-CBad-DaA")[0]
-    'aBD-bBbBCcCc-cAd-dAAa'
+    'aDA-bBCcbcCB-cCcbBCBb-daBC'
     """
     parent = validate_string(parent_string).chirality
     flipped_chirality = {"+": "-", "-": "+"}

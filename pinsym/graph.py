@@ -1,0 +1,226 @@
+"""The configuration graph: configurations as nodes, child transitions as edges, and what follows.
+
+>>> g = configuration_graph(closure())
+>>> is_primitive(g), perron_frobenius_eigenvalue(g)
+(True, 5)
+
+A node is a configuration string with attributes ``chirality`` and ``mirror`` (the case-swapped
+string) and ``id`` (canonical, see :func:`canonical_order`).  An edge (s, t) stands for every child
+index i with child i of s equal to t: attribute ``indices`` lists them (1..5) and ``weight`` is
+their number, the entry of the substitution matrix.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import networkx as nx
+import numpy as np
+from sympy import QQ
+from sympy.polys.matrices import DomainMatrix
+
+from pinsym.closure import closure
+from pinsym.strings import mirror_string, validate_string
+
+__all__ = [
+    "canonical_ids",
+    "canonical_order",
+    "configuration_graph",
+    "frequencies",
+    "is_aperiodic",
+    "is_closed",
+    "is_primitive",
+    "is_strongly_connected",
+    "mirror_is_automorphism",
+    "perron_frobenius_eigenvalue",
+    "substitution_matrix",
+    "summary",
+    "vertex_star",
+    "vertex_stars",
+]
+
+
+def canonical_order(strings) -> list[str]:
+    """Mirror pairs adjacent: each ``+`` string in code-point order, followed by its mirror.
+
+    Position 2k is a ``+`` configuration, 2k + 1 its mirror image.  Raises ``ValueError`` when the
+    set is not closed under mirroring.
+
+    >>> canonical_order(["adA-bBbBCcCc-cbAD-dAa", "ADa-BbBbcCcC-CBad-DaA"])
+    ['ADa-BbBbcCcC-CBad-DaA', 'adA-bBbBCcCc-cbAD-dAa']
+    """
+    strings = set(strings)
+    order = []
+    for s in sorted(x for x in strings if validate_string(x).chirality == "+"):
+        if mirror_string(s) not in strings:
+            raise ValueError(f"the mirror image of {s!r} is missing")
+        order += [s, mirror_string(s)]
+    if len(order) != len(strings):
+        raise ValueError("some '-' strings have no '+' mirror image")
+    return order
+
+
+def canonical_ids(graph: nx.DiGraph) -> dict[str, int]:
+    """Canonical id of every node: its position in :func:`canonical_order`."""
+    return {s: i for i, s in enumerate(canonical_order(graph.nodes))}
+
+
+def configuration_graph(table: dict | None = None) -> nx.DiGraph:
+    """The graph of a closure (string -> five child strings); by default of :func:`closure`."""
+    table = closure() if table is None else table
+    graph = nx.DiGraph()
+    for s in table:
+        graph.add_node(s, chirality=validate_string(s).chirality, mirror=mirror_string(s))
+    for s, children in table.items():
+        for index, child in enumerate(children, start=1):
+            if graph.has_edge(s, child):
+                graph.edges[s, child]["indices"].append(index)
+                graph.edges[s, child]["weight"] += 1
+            else:
+                graph.add_edge(s, child, indices=[index], weight=1)
+    if all(graph.nodes[s]["mirror"] in graph for s in graph):
+        for s, i in canonical_ids(graph).items():
+            graph.nodes[s]["id"] = i
+    return graph
+
+
+def _children(graph: nx.DiGraph, s: str) -> list[str]:
+    """The five children of ``s`` in the order c1..c5, from the edges' ``indices``."""
+    by_index = {i: t for t in graph.successors(s) for i in graph.edges[s, t]["indices"]}
+    return [by_index[i] for i in sorted(by_index)]
+
+
+def is_closed(graph: nx.DiGraph) -> bool:
+    """Whether every node has exactly the children 1..5, each of them a node of the graph."""
+    return all(
+        sorted(i for t in graph.successors(s) for i in graph.edges[s, t]["indices"])
+        == [1, 2, 3, 4, 5]
+        for s in graph
+    )
+
+
+def is_strongly_connected(graph: nx.DiGraph) -> bool:
+    """Whether every configuration is a descendant of every other."""
+    return nx.is_strongly_connected(graph)
+
+
+def is_aperiodic(graph: nx.DiGraph) -> bool:
+    """Whether the cycle lengths of the graph have greatest common divisor 1."""
+    return nx.is_aperiodic(graph)
+
+
+def is_primitive(graph: nx.DiGraph) -> bool:
+    """Strongly connected and aperiodic: some power of the substitution matrix is positive."""
+    return is_strongly_connected(graph) and is_aperiodic(graph)
+
+
+def substitution_matrix(graph: nx.DiGraph, order=None) -> np.ndarray:
+    """Integer matrix M with M[s, t] = number of children of s equal to t (rows in ``order``).
+
+    ``order`` defaults to :func:`canonical_order`.  A row vector of counts at one level times M
+    is the row vector of counts one level down.
+    """
+    order = canonical_order(graph.nodes) if order is None else list(order)
+    index = {s: i for i, s in enumerate(order)}
+    matrix = np.zeros((len(order), len(order)), dtype=np.int64)
+    for s, t, weight in graph.edges(data="weight"):
+        matrix[index[s], index[t]] = weight
+    return matrix
+
+
+def perron_frobenius_eigenvalue(graph: nx.DiGraph) -> int:
+    """The Perron-Frobenius root of the substitution matrix, exactly.
+
+    Every row sums to the same r and the matrix is irreducible, so the all-ones vector is a
+    positive right eigenvector for r, and the only positive eigenvector of an irreducible
+    non-negative matrix belongs to its Perron-Frobenius root.  Raises ``ValueError`` otherwise.
+    """
+    sums = {sum(w for _, _, w in graph.out_edges(s, data="weight")) for s in graph}
+    if len(sums) != 1:
+        raise ValueError(f"row sums differ: {sorted(sums)}")
+    if not is_strongly_connected(graph):
+        raise ValueError("the substitution matrix is reducible")
+    return sums.pop()
+
+
+def frequencies(graph: nx.DiGraph) -> dict[str, Fraction]:
+    """Exact frequency of every configuration: the left Perron-Frobenius eigenvector, sum 1.
+
+    Solved over the rationals (sympy ``DomainMatrix`` over QQ), then checked exactly:
+    f M = 5 f with ``Fraction`` arithmetic.  Raises ``ValueError`` when the eigenvector is not
+    unique or not positive.
+    """
+    root = perron_frobenius_eigenvalue(graph)
+    order = canonical_order(graph.nodes)
+    index = {s: i for i, s in enumerate(order)}
+    n = len(order)
+    rows = [[QQ(0)] * n for _ in range(n)]
+    for s, t, weight in graph.edges(data="weight"):
+        rows[index[t]][index[s]] += weight
+    for i in range(n):
+        rows[i][i] -= root
+    kernel = DomainMatrix(rows, (n, n), QQ).nullspace().to_list()
+    if len(kernel) != 1:
+        raise ValueError(f"the eigenspace for {root} has dimension {len(kernel)}, not 1")
+    vector = [Fraction(int(x.numerator), int(x.denominator)) for x in kernel[0]]
+    total = sum(vector)
+    result = {s: vector[index[s]] / total for s in order}
+    image = dict.fromkeys(order, Fraction(0))
+    for s, t, weight in graph.edges(data="weight"):
+        image[t] += weight * result[s]
+    if any(image[s] != root * result[s] for s in order) or min(result.values()) <= 0:
+        raise ValueError("the computed frequencies are not a positive left eigenvector")
+    return result
+
+
+def mirror_is_automorphism(graph: nx.DiGraph) -> bool:
+    """Whether case swap maps nodes to nodes and child i of s to child i of mirror(s)."""
+    return all(
+        mirror_string(s) in graph
+        and _children(graph, mirror_string(s)) == [mirror_string(t) for t in _children(graph, s)]
+        for s in graph
+    )
+
+
+def vertex_star(symbols: str, chirality: str, identify_mirrors: bool = False) -> str:
+    """Canonical cyclic form of one point list: counter-clockwise, least rotation.
+
+    A ``-`` tile reads clockwise, so its lists are reversed first.  With ``identify_mirrors`` a
+    star and its mirror image (reversed, case swapped) share one form.
+
+    >>> vertex_star("ADa", "+"), vertex_star("adA", "-")
+    ('ADa', 'Ada')
+    """
+    ccw = symbols if chirality == "+" else symbols[::-1]
+    forms = [ccw]
+    if identify_mirrors:
+        forms.append(ccw[::-1].swapcase())
+    return min(form[i:] + form[:i] for form in forms for i in range(len(form)))
+
+
+def vertex_stars(graph: nx.DiGraph, identify_mirrors: bool = False) -> list[str]:
+    """Sorted distinct vertex stars of all A, B, C, D lists of all configurations."""
+    return sorted({
+        vertex_star(symbols, graph.nodes[s]["chirality"], identify_mirrors)
+        for s in graph
+        for symbols in s.split("-")
+    })
+
+
+def summary(graph: nx.DiGraph) -> dict:
+    """Plain data about the graph, for the CLI: counts, primitivity, eigenvalue, vertex stars."""
+    chiralities = [graph.nodes[s]["chirality"] for s in graph]
+    primitive = is_primitive(graph)
+    return {
+        "count": graph.number_of_nodes(),
+        "count_by_chirality": {c: chiralities.count(c) for c in ("+", "-")},
+        "edges": graph.number_of_edges(),
+        "closed": is_closed(graph),
+        "strongly_connected": is_strongly_connected(graph),
+        "aperiodic": is_aperiodic(graph),
+        "primitive": primitive,
+        "perron_frobenius_eigenvalue": perron_frobenius_eigenvalue(graph) if primitive else None,
+        "mirror_is_automorphism": mirror_is_automorphism(graph),
+        "vertex_stars": len(vertex_stars(graph)),
+        "vertex_stars_up_to_mirror": len(vertex_stars(graph, identify_mirrors=True)),
+    }
