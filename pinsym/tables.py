@@ -1,0 +1,401 @@
+"""Canonical configuration tables: build, write (JSON, CSV, JSON Schema, SHA256SUMS), load, check.
+
+>>> from pinsym.graph import configuration_graph
+>>> table = build_table(configuration_graph(), collars=lambda s: [])
+>>> table["configurations"][0]["id"], table["configurations"][1]["mirror"]
+(0, 0)
+
+The table is the contract with the sampler and with consumers in other languages: stable ids
+(see ``conventions.ids``), exact values as strings (``"3/5"``, ``"-1/2+3/10*sqrt5"``), no floats,
+no timestamps, ``indent=1`` JSON with ``\\n`` line ends, so regeneration is byte-identical.
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import json
+import os
+import re
+import tempfile
+from fractions import Fraction
+from pathlib import Path
+
+from pinsym.graph import canonical_order, frequencies
+from pinsym.rules import child_strings
+from pinsym.strings import mirror_string, validate_string
+
+__all__ = [
+    "CHILD_CORNERS",
+    "CONVENTIONS",
+    "PROTOTILE",
+    "SCHEMA",
+    "SCHEMA_NAME",
+    "TableError",
+    "build_table",
+    "check_table",
+    "child_maps",
+    "load_table",
+    "table_csv",
+    "table_json",
+    "write_tables",
+]
+
+SCHEMA_NAME = "pinsym.configurations/1"
+JSON_NAME = "configurations.json"
+CSV_NAME = "configurations.csv"
+SCHEMA_FILE = "schema.json"
+SUMS_NAME = "SHA256SUMS"
+
+CONVENTIONS = {
+    "child_order": "c1..c5 as in child_maps; children[i-1] is the id of child ci",
+    "collar": "the tiles sharing a point with the configuration's tile, each as its chirality and"
+              " its points A, B, C in the frame where the configuration's own tile is the prototile"
+              " (the affine map sending the tile's A, B, C to the prototile's)",
+    "frame": "y axis up; exact coordinates as strings, a rational p/q or a+b*sqrt5; a child map"
+             " sends x to matrix*x + offset and maps the prototile onto its child ci",
+    "frequency": "the share of tiles with this configuration in any pinwheel tiling: the left"
+                 " Perron-Frobenius eigenvector of the substitution matrix (eigenvalue 5), exact,"
+                 " summing to 1",
+    "ids": "id 2k is a '+' configuration and id 2k+1 its mirror image (case swap); the '+'"
+           " strings are in plain code-point order of their strings ('-' < 'A'..'D' < 'a'..'d')",
+    "reading": "each list starts with the tile's own symbol and reads counter-clockwise (y up)"
+               " round the point for a '+' tile, clockwise for a '-' tile; the lists at A, B, C, D"
+               " are joined by '-', and a mirror image has the case-swapped string",
+    "symbols": "A right angle, B far end of the short leg, C far end of the long leg, D midpoint"
+               " of the long leg AC (a tile contributes 180 degrees there); upper case for '+'"
+               " tiles (cross(B - A, C - A) > 0), lower case for '-' tiles",
+}
+
+_P = {"A": (Fraction(2), Fraction(0)), "B": (Fraction(2), Fraction(1)),
+      "C": (Fraction(0), Fraction(0)), "D": (Fraction(1), Fraction(0))}
+PROTOTILE = {k: [str(x) for x in v] for k, v in _P.items()}
+
+#: DESIGN.md section 1: (A, B, C) of each child in the prototile's frame, and whether mirrored.
+CHILD_CORNERS = {
+    "c1": ((Fraction(4, 5), Fraction(2, 5)), (Fraction(1), Fraction(0)), (Fraction(0), Fraction(0)), True),
+    "c2": ((Fraction(9, 5), Fraction(2, 5)), (Fraction(2), Fraction(0)), (Fraction(1), Fraction(0)), True),
+    "c3": ((Fraction(9, 5), Fraction(2, 5)), (Fraction(8, 5), Fraction(4, 5)), (Fraction(1), Fraction(0)), False),
+    "c4": ((Fraction(4, 5), Fraction(2, 5)), (Fraction(1), Fraction(0)), (Fraction(8, 5), Fraction(4, 5)), False),
+    "c5": ((Fraction(8, 5), Fraction(4, 5)), (Fraction(2), Fraction(1)), (Fraction(2), Fraction(0)), True),
+}
+
+_EXACT = r"-?[0-9]+(/[0-9]+)?([+-][0-9]+(/[0-9]+)?\*sqrt5)?|-?[0-9]+(/[0-9]+)?\*sqrt5"
+_POINT = {"type": "array", "items": {"type": "string", "pattern": f"^({_EXACT})$"},
+          "minItems": 2, "maxItems": 2}
+_ID = {"type": "integer", "minimum": 0}
+_STRING = {"type": "string", "pattern": "^[ABCDabcd]+(-[ABCDabcd]+){3}$"}
+_CHIRALITY = {"enum": ["+", "-"]}
+
+
+def _object(properties: dict) -> dict:
+    return {"type": "object", "required": sorted(properties), "properties": properties,
+            "additionalProperties": False}
+
+
+SCHEMA = {
+    "$schema": "https://json-schema.org/draft/2020-12/schema",
+    "$id": SCHEMA_NAME,
+    "title": "pinwheel tiling configurations",
+    **_object({
+        "schema": {"const": SCHEMA_NAME},
+        "conventions": _object({k: {"type": "string"} for k in CONVENTIONS}),
+        "prototile": _object({k: _POINT for k in "ABCD"}),
+        "child_maps": {"type": "array", "minItems": 5, "maxItems": 5, "items": _object({
+            "child": {"enum": list(CHILD_CORNERS)},
+            "mirrored": {"type": "boolean"},
+            "matrix": {"type": "array", "items": _POINT, "minItems": 2, "maxItems": 2},
+            "offset": _POINT,
+        })},
+        "count": _ID,
+        "count_by_chirality": _object({"+": _ID, "-": _ID}),
+        "configurations": {"type": "array", "items": _object({
+            "id": _ID,
+            "string": _STRING,
+            "chirality": _CHIRALITY,
+            "mirror": _ID,
+            "children": {"type": "array", "items": _ID, "minItems": 5, "maxItems": 5},
+            "frequency": {"type": "string", "pattern": "^[0-9]+(/[0-9]+)?$"},
+            "collar": {"type": "array", "items": _object({
+                "chirality": _CHIRALITY, "A": _POINT, "B": _POINT, "C": _POINT,
+            })},
+        })},
+    }),
+}
+
+
+class TableError(ValueError):
+    """A configuration table fails a check; the message names the first problem, on one line."""
+
+
+def child_maps() -> list[dict]:
+    """The affine maps x -> matrix*x + offset sending the prototile onto c1..c5, exact strings."""
+    maps = []
+    a_p = _P["A"]
+    for name, (a, b, c, mirrored) in CHILD_CORNERS.items():
+        col_x = ((a[0] - c[0]) / 2, (a[1] - c[1]) / 2)  # image of (1, 0): P's C - A is (-2, 0)
+        col_y = (b[0] - a[0], b[1] - a[1])  # image of (0, 1): P's B - A
+        offset = (a[0] - col_x[0] * a_p[0] - col_y[0] * a_p[1],
+                  a[1] - col_x[1] * a_p[0] - col_y[1] * a_p[1])
+        maps.append({
+            "child": name,
+            "mirrored": mirrored,
+            "matrix": [[str(col_x[0]), str(col_y[0])], [str(col_x[1]), str(col_y[1])]],
+            "offset": [str(offset[0]), str(offset[1])],
+        })
+    return maps
+
+
+def _neighbour(entry: dict) -> dict:
+    return {"chirality": entry["chirality"], **{k: [str(x) for x in entry[k]] for k in "ABC"}}
+
+
+def build_table(graph, collars) -> dict:
+    """The canonical table of a configuration graph.
+
+    ``collars`` maps each configuration string to its list of neighbour tiles
+    (``{"chirality": "+"|"-", "A": [x, y], "B": [x, y], "C": [x, y]}``, exact strings), as a dict
+    or a callable; the neighbours are written in the order given.
+    """
+    collar_of = collars if callable(collars) else collars.__getitem__
+    order = canonical_order(graph.nodes)
+    ids = {s: i for i, s in enumerate(order)}
+    freq = frequencies(graph)
+    children = {s: [t for i, t in sorted((i, t) for t in graph.successors(s)
+                                         for i in graph.edges[s, t]["indices"])]
+                for s in order}
+    rows = []
+    for s in order:
+        try:
+            collar = [_neighbour(entry) for entry in collar_of(s)]
+        except KeyError:
+            raise ValueError(f"no collar for {s!r}") from None
+        rows.append({
+            "id": ids[s],
+            "string": s,
+            "chirality": validate_string(s).chirality,
+            "mirror": ids[mirror_string(s)],
+            "children": [ids[t] for t in children[s]],
+            "frequency": str(freq[s]),
+            "collar": collar,
+        })
+    return {
+        "schema": SCHEMA_NAME,
+        "conventions": dict(sorted(CONVENTIONS.items())),
+        "prototile": PROTOTILE,
+        "child_maps": child_maps(),
+        "count": len(rows),
+        "count_by_chirality": {c: sum(r["chirality"] == c for r in rows) for c in ("+", "-")},
+        "configurations": rows,
+    }
+
+
+def _dump(data) -> str:
+    return json.dumps(data, indent=1, ensure_ascii=False) + "\n"
+
+
+def table_json(table: dict) -> str:
+    """The canonical JSON text of a table."""
+    return _dump(table)
+
+
+def table_csv(table: dict) -> str:
+    """The CSV text: ``id,string,chirality,mirror,c1,c2,c3,c4,c5,frequency``."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(["id", "string", "chirality", "mirror", "c1", "c2", "c3", "c4", "c5",
+                     "frequency"])
+    for row in table["configurations"]:
+        writer.writerow([row["id"], row["string"], row["chirality"], row["mirror"],
+                         *row["children"], row["frequency"]])
+    return out.getvalue()
+
+
+def _write_atomic(path: Path, data: bytes) -> None:
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
+    try:
+        with os.fdopen(handle, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(temporary, 0o644)
+        os.replace(temporary, path)
+    except BaseException:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+        raise
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def write_tables(table: dict, out_dir) -> list[Path]:
+    """Write configurations.json, configurations.csv, schema.json and SHA256SUMS into ``out_dir``.
+
+    Each file is written atomically (temporary file in ``out_dir``, fsync, ``os.replace``).
+    SHA256SUMS, in ``sha256sum`` format, covers every regular file of ``out_dir`` except itself and
+    dot-files, sorted by name.  Returns the paths written.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, text in ((JSON_NAME, table_json(table)), (CSV_NAME, table_csv(table)),
+                       (SCHEMA_FILE, _dump(SCHEMA))):
+        _write_atomic(out / name, text.encode("utf-8"))
+        written.append(out / name)
+    names = sorted(p.name for p in out.iterdir()
+                   if p.is_file() and p.name != SUMS_NAME and not p.name.startswith("."))
+    sums = "".join(f"{_sha256(out / name)}  {name}\n" for name in names)
+    _write_atomic(out / SUMS_NAME, sums.encode("utf-8"))
+    written.append(out / SUMS_NAME)
+    return written
+
+
+def _type_ok(value, expected: str) -> bool:
+    if expected == "integer":
+        return isinstance(value, int) and not isinstance(value, bool)
+    python = {"object": dict, "array": list, "string": str, "boolean": bool}[expected]
+    return isinstance(value, python)
+
+
+def _validate(value, schema: dict, where: str) -> None:
+    """The subset of JSON Schema that :data:`SCHEMA` uses, raising ``TableError`` at the first misfit."""
+    if "const" in schema and value != schema["const"]:
+        raise TableError(f"schema: {where} is {value!r}, not {schema['const']!r}")
+    if "enum" in schema and value not in schema["enum"]:
+        raise TableError(f"schema: {where} is {value!r}, not one of {schema['enum']}")
+    if "type" in schema and not _type_ok(value, schema["type"]):
+        raise TableError(f"schema: {where} is not of type {schema['type']}")
+    if "pattern" in schema and not re.search(schema["pattern"], value):
+        raise TableError(f"schema: {where} ({value!r}) is not an exact value of the right form")
+    if "minimum" in schema and value < schema["minimum"]:
+        raise TableError(f"schema: {where} is {value}, below {schema['minimum']}")
+    if isinstance(value, list):
+        if len(value) < schema.get("minItems", 0) or len(value) > schema.get("maxItems", len(value)):
+            raise TableError(f"schema: {where} has {len(value)} items")
+        for i, item in enumerate(value):
+            _validate(item, schema.get("items", {}), f"{where}[{i}]")
+    if isinstance(value, dict):
+        for key in schema.get("required", []):
+            if key not in value:
+                raise TableError(f"schema: {where} lacks {key!r}")
+        properties = schema.get("properties", {})
+        for key, item in value.items():
+            if key not in properties:
+                raise TableError(f"schema: {where} has unexpected {key!r}")
+            _validate(item, properties[key], f"{where}.{key}")
+
+
+def _fraction(text: str, where: str) -> Fraction:
+    try:
+        return Fraction(text)
+    except (ValueError, ZeroDivisionError):
+        raise TableError(f"{where} is not an exact rational: {text!r}") from None
+
+
+def check_table(table) -> None:
+    """Raise ``TableError`` naming the first way ``table`` is not a correct configuration table.
+
+    Checks, in order: the schema; prototile and child maps; counts; ids; strings and chiralities;
+    canonical order; child ids in range (closure); mirror symmetry; children's strings equal to
+    the rules' child strings; frequencies positive, summing to 1, a left eigenvector for 5.
+    """
+    _validate(table, SCHEMA, "$")
+    if table["prototile"] != PROTOTILE or table["child_maps"] != child_maps():
+        raise TableError("prototile or child_maps differ from the subdivision")
+    if table["conventions"] != CONVENTIONS:
+        raise TableError("conventions differ from this version's")
+    rows = table["configurations"]
+    n = len(rows)
+    if table["count"] != n:
+        raise TableError(f"count is {table['count']} but there are {n} configurations")
+    for i, row in enumerate(rows):
+        if row["id"] != i:
+            raise TableError(f"configuration {i} has id {row['id']}")
+    for row in rows:
+        try:
+            chirality = validate_string(row["string"]).chirality
+        except ValueError as error:
+            raise TableError(f"configuration {row['id']}: {error}") from None
+        if chirality != row["chirality"]:
+            raise TableError(f"configuration {row['id']} has chirality {row['chirality']!r}"
+                             f" but its string is {chirality!r}")
+    by_chirality = {c: sum(r["chirality"] == c for r in rows) for c in ("+", "-")}
+    if table["count_by_chirality"] != by_chirality:
+        raise TableError(f"count_by_chirality is {table['count_by_chirality']}, not {by_chirality}")
+    strings = [row["string"] for row in rows]
+    try:
+        canonical = canonical_order(strings)
+    except ValueError as error:
+        raise TableError(f"strings are not closed under mirroring: {error}") from None
+    if strings != canonical or len(set(strings)) != n:
+        first = next(i for i, (a, b) in enumerate(zip(strings, canonical)) if a != b)
+        raise TableError(f"configuration {first} is out of canonical order: {strings[first]!r}")
+    for row in rows:
+        for k, child in enumerate(row["children"], start=1):
+            if child >= n:
+                raise TableError(f"configuration {row['id']}: child c{k} id {child} out of range")
+        if row["mirror"] >= n:
+            raise TableError(f"configuration {row['id']}: mirror id {row['mirror']} out of range")
+    for row in rows:
+        mirror = rows[row["mirror"]]
+        if (mirror["mirror"] != row["id"] or mirror["string"] != mirror_string(row["string"])
+                or [rows[c]["mirror"] for c in row["children"]] != mirror["children"]):
+            raise TableError(f"configuration {row['id']} and its mirror {mirror['id']} disagree")
+    for row in rows:
+        expected = child_strings(row["string"])
+        if tuple(rows[c]["string"] for c in row["children"]) != expected:
+            raise TableError(f"configuration {row['id']}: children disagree with the rules")
+    freq = [_fraction(row["frequency"], f"configuration {row['id']} frequency") for row in rows]
+    if sum(freq) != 1:
+        raise TableError(f"frequencies sum to {sum(freq)}, not 1")
+    image = [Fraction(0)] * n
+    for row, f in zip(rows, freq):
+        for child in row["children"]:
+            image[child] += f
+    for i in range(n):
+        if freq[i] <= 0 or image[i] != 5 * freq[i]:
+            raise TableError(f"frequencies are not a positive left eigenvector for 5 (at id {i})")
+
+
+def _check_sums(directory: Path, name: str) -> None:
+    sums = directory / SUMS_NAME
+    listed = {}
+    for number, line in enumerate(sums.read_text(encoding="utf-8").splitlines(), start=1):
+        match = re.fullmatch(r"([0-9a-f]{64})  (.+)", line)
+        if not match:
+            raise TableError(f"{SUMS_NAME} line {number} is malformed")
+        listed[match.group(2)] = match.group(1)
+    if name not in listed:
+        raise TableError(f"{SUMS_NAME} does not list {name}")
+    for listed_name, digest in sorted(listed.items()):
+        path = directory / listed_name
+        if not path.is_file():
+            raise TableError(f"{SUMS_NAME} lists {listed_name}, which is missing")
+        if _sha256(path) != digest:
+            raise TableError(f"wrong checksum for {listed_name}")
+
+
+def load_table(path) -> dict:
+    """Load and fully check a configuration table (a JSON file, or a directory holding one).
+
+    When SHA256SUMS lies beside the file, every file it lists is checked first.  Raises
+    ``TableError`` (a ``ValueError``) with a one-line message naming the first problem.
+    """
+    path = Path(path)
+    if path.is_dir():
+        path = path / JSON_NAME
+    try:
+        data = path.read_bytes()
+    except OSError as error:
+        raise TableError(f"cannot read {path}: {error.strerror}") from None
+    if (path.parent / SUMS_NAME).is_file():
+        _check_sums(path.parent, path.name)
+    try:
+        table = json.loads(data.decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise TableError(f"{path.name} is not valid JSON: {error}") from None
+    check_table(table)
+    return table
