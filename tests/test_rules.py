@@ -275,7 +275,7 @@ def test_format_rules_shows_the_paper_hint_and_every_table():
     assert all(f"H{k}" in text for k in range(1, 5)) and "I1" in text and "I2" in text
 
 
-# A deeper, still self-contained check: read strings off an exact depth-5 subdivision.
+# A deeper, still self-contained check: read strings off exact subdivisions of P.
 
 def subdivide(tiles, depth):
     for _ in range(depth):
@@ -283,14 +283,25 @@ def subdivide(tiles, depth):
     return tiles
 
 
-def on_boundary(point):
-    x, y = point
-    return y == 0 or x == 2 or 2 * y == x
+def scaled(t, scale):
+    """``t`` with every coordinate times ``scale``, as exact integers (for speed)."""
+    def point(p):
+        x, y = p[0] * scale, p[1] * scale
+        assert x.denominator == 1 and y.denominator == 1
+        return (int(x), int(y))
+
+    return {**{k: point(t[k]) for k in "ABCD"}, "chirality": t["chirality"]}
 
 
 def geometric_strings(depth):
     """Strings of every tile of depth-``depth`` P with all its points inside P, read from geometry."""
-    tiles = dict(enumerate(subdivide([PARENT], depth)))
+    scale = 2 * 5 ** depth
+    tiles = dict(enumerate(scaled(t, scale) for t in subdivide([PARENT], depth)))
+
+    def on_boundary(point):
+        x, y = point
+        return y == 0 or x == 2 * scale or 2 * y == x
+
     at = {}
     for name, t in tiles.items():
         for letter in "ABCD":
@@ -313,7 +324,11 @@ def geometric_strings(depth):
 
 
 def test_strings_read_off_an_exact_depth_5_patch_are_all_in_the_closure():
-    """Depth 5 shows 104 of them; depth 6 (15 s, see proofs/closure.md) shows the closure exactly."""
     found = geometric_strings(5)
     assert PAPER_EXAMPLE in found
     assert found <= set(closure())
+
+
+def test_strings_read_off_an_exact_depth_6_patch_are_exactly_the_closure():
+    """Geometry and rules agree as sets: every closure string occurs inside a depth-6 P, and no other."""
+    assert geometric_strings(6) == set(closure())
