@@ -298,9 +298,10 @@ def _fraction(text: str, where: str) -> Fraction:
 def check_table(table) -> None:
     """Raise ``TableError`` naming the first way ``table`` is not a correct configuration table.
 
-    Checks, in order: the schema; prototile and child maps; counts; ids; strings and chiralities;
-    canonical order; child ids in range (closure); mirror symmetry; children's strings equal to
-    the rules' child strings; frequencies positive, summing to 1, a left eigenvector for 5.
+    Checks, in order: the schema; prototile, child maps and conventions; counts; ids; strings and
+    chiralities; distinct strings; child ids in range (closure); mirror symmetry; canonical order;
+    children's strings equal to the rules' child strings; frequencies positive, summing to 1, a
+    left eigenvector for 5.
     """
     _validate(table, SCHEMA, "$")
     if table["prototile"] != PROTOTILE or table["child_maps"] != child_maps():
@@ -325,14 +326,12 @@ def check_table(table) -> None:
     by_chirality = {c: sum(r["chirality"] == c for r in rows) for c in ("+", "-")}
     if table["count_by_chirality"] != by_chirality:
         raise TableError(f"count_by_chirality is {table['count_by_chirality']}, not {by_chirality}")
-    strings = [row["string"] for row in rows]
-    try:
-        canonical = canonical_order(strings)
-    except ValueError as error:
-        raise TableError(f"strings are not closed under mirroring: {error}") from None
-    if strings != canonical or len(set(strings)) != n:
-        first = next(i for i, (a, b) in enumerate(zip(strings, canonical)) if a != b)
-        raise TableError(f"configuration {first} is out of canonical order: {strings[first]!r}")
+    first_with = {}
+    for row in rows:
+        if row["string"] in first_with:
+            raise TableError(f"configuration {row['id']} repeats the string of configuration"
+                             f" {first_with[row['string']]}")
+        first_with[row["string"]] = row["id"]
     for row in rows:
         for k, child in enumerate(row["children"], start=1):
             if child >= n:
@@ -344,6 +343,11 @@ def check_table(table) -> None:
         if (mirror["mirror"] != row["id"] or mirror["string"] != mirror_string(row["string"])
                 or [rows[c]["mirror"] for c in row["children"]] != mirror["children"]):
             raise TableError(f"configuration {row['id']} and its mirror {mirror['id']} disagree")
+    strings = [row["string"] for row in rows]
+    canonical = canonical_order(strings)
+    if strings != canonical:
+        first = next(i for i, (a, b) in enumerate(zip(strings, canonical)) if a != b)
+        raise TableError(f"configuration {first} is out of canonical order: {strings[first]!r}")
     for row in rows:
         expected = child_strings(row["string"])
         if tuple(rows[c]["string"] for c in row["children"]) != expected:
