@@ -222,6 +222,9 @@ def test_loader_rejects_corruption_with_a_one_line_message(written, name):
         load_table(path)
     assert "\n" not in str(error.value)
     assert isinstance(error.value, ValueError)
+    schema_says_invalid = not jsonschema.Draft202012Validator(SCHEMA).is_valid(
+        json.loads(path.read_text()))
+    assert schema_says_invalid == str(error.value).startswith("schema:"), "loader and jsonschema disagree"
 
 
 def test_loader_rejects_a_wrong_checksum(written):
