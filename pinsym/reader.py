@@ -27,7 +27,7 @@ import numpy as np
 
 from .tiles import ANGLES, FULL_TURN, POINTS
 
-__all__ = ["GeometryError", "Incidences", "incidences", "read_strings", "string_counts"]
+__all__ = ["GeometryError", "Incidences", "Reading", "incidences", "read_patch", "read_strings", "string_counts"]
 
 _LETTERS = "ABCDabcd"
 _MAX_LIST = 16  # longest list the walk follows before declaring the geometry broken
@@ -107,41 +107,60 @@ def _check_full_turns(inc: Incidences) -> None:
         raise GeometryError(f"angles at point {POINTS[row % 4]} of tile {row // 4} do not sum to 360 degrees")
 
 
-def read_strings(patch) -> list[str | None]:
-    """The identification string of every tile of the patch, None where it is incomplete."""
+@dataclass
+class Reading:
+    """Everything read off a patch: the wedges, each list's rows in reading order, the strings."""
+
+    incidences: Incidences
+    walks: np.ndarray  # (4n, _MAX_LIST) rows met after the own wedge, in reading order; -1 pads
+    tile_complete: np.ndarray  # bool per tile
+    string_ids: np.ndarray  # per tile, index into ``names``; -1 where incomplete
+    names: list[str]
+
+    def strings(self) -> list[str | None]:
+        return [self.names[k] if k >= 0 else None for k in self.string_ids.tolist()]
+
+
+def read_patch(patch) -> Reading:
+    """Read every complete tile's string; raise GeometryError where the geometry breaks a fact."""
     inc = incidences(patch)
-    if patch.size == 0:
-        return []
+    n = patch.size
+    if n == 0:
+        return Reading(inc, np.zeros((0, _MAX_LIST), dtype=np.int64), np.zeros(0, dtype=bool),
+                       np.zeros(0, dtype=np.int64), [])
     _check_full_turns(inc)
     nxt, prev = _neighbours(inc)
-    rows = np.arange(len(inc.point))
+    rows = np.arange(4 * n)
     forwards = np.repeat(inc.chirality, 4) > 0  # the inspected tile fixes the direction
     tile_complete = inc.complete.reshape(-1, 4).all(axis=1)
-    live = np.repeat(tile_complete, 4)
     # Each list as base-9 digits (letter + 1), walked until it closes on its own wedge.
     code = inc.letter.astype(np.int64) + 1
+    walks = np.full((4 * n, _MAX_LIST), -1, dtype=np.int64)
     cur = rows.copy()
-    running = live.copy()
-    for _ in range(_MAX_LIST):
+    running = np.repeat(tile_complete, 4)
+    for k in range(_MAX_LIST):
         safe = np.maximum(cur, 0)
         cur = np.where(running, np.where(forwards, nxt[safe], prev[safe]), cur)
         if np.any(running & (cur < 0)):
             row = int(np.nonzero(running & (cur < 0))[0][0])
             raise GeometryError(f"the wedges at point {POINTS[row % 4]} of tile {row // 4} do not close up")
-        closing = running & (cur == rows)
-        running &= ~closing
+        running &= cur != rows
         if not running.any():
             break
+        walks[running, k] = cur[running]
         code = np.where(running, code * 9 + inc.letter[cur] + 1, code)
     else:
         raise GeometryError(f"a point has more than {_MAX_LIST} tiles")
-    codes = code.reshape(-1, 4)
-    unique, inverse = np.unique(codes[tile_complete], axis=0, return_inverse=True)
+    string_ids = np.full(n, -1, dtype=np.int64)
+    unique, inverse = np.unique(code.reshape(-1, 4)[tile_complete], axis=0, return_inverse=True)
+    string_ids[tile_complete] = inverse.ravel()
     names = ["-".join(_decode(int(x)) for x in row) for row in unique]
-    out: list[str | None] = [None] * patch.size
-    for tile, k in zip(np.nonzero(tile_complete)[0].tolist(), inverse.ravel().tolist()):
-        out[tile] = names[k]
-    return out
+    return Reading(inc, walks, tile_complete, string_ids, names)
+
+
+def read_strings(patch) -> list[str | None]:
+    """The identification string of every tile of the patch, None where it is incomplete."""
+    return read_patch(patch).strings()
 
 
 def _decode(code: int) -> str:
@@ -154,8 +173,6 @@ def _decode(code: int) -> str:
 
 def string_counts(patch) -> dict[str, int]:
     """How many complete tiles of the patch carry each string, sorted by string."""
-    counts: dict[str, int] = {}
-    for s in read_strings(patch):
-        if s is not None:
-            counts[s] = counts.get(s, 0) + 1
-    return dict(sorted(counts.items()))
+    reading = read_patch(patch)
+    tally = np.bincount(reading.string_ids[reading.tile_complete], minlength=len(reading.names))
+    return dict(sorted(zip(reading.names, tally.tolist())))

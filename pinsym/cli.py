@@ -1,0 +1,182 @@
+"""The ``pinsym`` command: a thin layer that parses, calls the API and prints.
+
+Every user mistake (a bad depth, window, seed string, table or file name) ends in one line on
+stderr, ``pinsym: error: ...``, and exit code 2; no traceback, no partial output file.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from fractions import Fraction
+from pathlib import Path
+
+__all__ = ["main"]
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2, as for every user mistake
+        raise _UserError(message)
+
+
+class _UserError(Exception):
+    pass
+
+
+def _depth(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"depth must be a whole number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"depth must be >= 0, got {value}")
+    return value
+
+
+def _exact(text: str) -> Fraction:
+    try:
+        return Fraction(text)
+    except (ValueError, ZeroDivisionError):
+        raise argparse.ArgumentTypeError(f"not an exact number: {text!r}") from None
+
+
+def _window(args):
+    from .patches import Window
+
+    return None if args.window is None else Window.box(*args.window)
+
+
+def _cmd_patch(args) -> int:
+    from .patches import build_patch
+    from .render import FORMATS, write_patch
+
+    if Path(args.out).suffix.lower() not in FORMATS:
+        raise ValueError(f"unknown output extension {Path(args.out).suffix or '(none)'!r}: use one of {', '.join(FORMATS)}")
+    start = time.perf_counter()
+    patch = build_patch(args.depth, seed=args.seed, window=_window(args), show_progress=True)
+    write_patch(patch, args.out, colour=args.colour)
+    print(f"wrote {args.out}: {patch.size:,} tiles at depth {args.depth} in {time.perf_counter() - start:.2f} s")
+    return 0
+
+
+def _cmd_strings(args) -> int:
+    from .patches import build_patch
+    from .reader import string_counts
+
+    start = time.perf_counter()
+    patch = build_patch(args.depth, seed=args.seed, window=_window(args), show_progress=True)
+    counts = string_counts(patch)
+    complete = sum(counts.values())
+    if args.json:
+        print(json.dumps({"depth": args.depth, "tiles": patch.size, "complete": complete, "strings": counts}))
+        return 0
+    print(f"depth {args.depth}: {patch.size:,} tiles, {complete:,} complete, {len(counts)} distinct strings "
+          f"({time.perf_counter() - start:.2f} s)")
+    for s, k in counts.items():
+        print(f"{k:>9,}  {s}")
+    return 0
+
+
+def _cmd_rules(args) -> int:
+    from .rules import format_rules
+
+    print(format_rules())
+    return 0
+
+
+def _cmd_enumerate(args) -> int:
+    from .closure import PAPER_EXAMPLE, check_configuration, closure
+    from .collars import configuration_collars
+    from .graph import canonical_order, configuration_graph, frequencies, substitution_matrix, summary
+    from .tables import build_table, write_tables
+
+    seed = args.seed or PAPER_EXAMPLE
+    t0 = time.perf_counter()
+    check_configuration(seed)
+    table = closure(seed)
+    t_closure = time.perf_counter() - t0
+    graph = configuration_graph(table)
+    info = summary(graph)
+    order = canonical_order(graph)
+    freqs = frequencies(graph)
+    t_graph = time.perf_counter() - t0 - t_closure
+    by = info["count_by_chirality"]
+    print(f"closure from {seed}: {info['count']} configurations ({by['+']} '+', {by['-']} '-') in {t_closure:.3f} s")
+    flags = ["closed", "strongly_connected", "aperiodic", "primitive", "mirror_is_automorphism"]
+    print("graph: " + ", ".join(f"{f.replace('_', ' ')} {'yes' if info[f] else 'NO'}" for f in flags)
+          + f"; Perron-Frobenius eigenvalue {info['perron_frobenius_eigenvalue']} ({t_graph:.2f} s)")
+    smallest = min(freqs.values())
+    print(f"frequencies: exact rationals summing to {sum(freqs.values())}; smallest {smallest} "
+          f"(~{float(smallest):.3e}), largest {max(freqs.values())}")
+    print(f"vertex stars: {info['vertex_stars']} ({info['vertex_stars_up_to_mirror']} up to mirror images)")
+    ok = all(info[f] for f in flags) and info["perron_frobenius_eigenvalue"] == 5
+    if args.verify:
+        from .verify import verify
+
+        matrix = substitution_matrix(graph, order)
+        for check in verify(table, order, matrix, freqs, depth=args.depth, show_progress=True):
+            print(f"{'PASS' if check.passed else 'FAIL'} {check.name}: {check.detail} [{check.seconds:.2f} s]")
+            ok &= check.passed
+    t1 = time.perf_counter()
+    collar_map = configuration_collars(order)
+    written = write_tables(build_table(graph, collar_map), args.out)
+    print(f"tables: {', '.join(str(p) for p in written)} ({time.perf_counter() - t1:.2f} s)")
+    print(f"{'all checks passed' if ok else 'SOME CHECKS FAILED'} in {time.perf_counter() - t0:.1f} s")
+    return 0 if ok else 1
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="pinsym", description="Exact symbolic enumeration of pinwheel tilings.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def windowed(p):
+        p.add_argument("--depth", type=_depth, required=True, help="subdivision depth N >= 0")
+        p.add_argument("--window", nargs=4, type=_exact, metavar=("X0", "Y0", "X1", "Y1"),
+                       help="only tiles meeting this box (exact numbers, seed frame: P = (2,0) (2,1) (0,0))")
+        p.add_argument("--seed", default="P", help="seed patch: P or rectangle")
+
+    p = sub.add_parser("patch", help="draw or dump a patch (SVG, PNG or exact JSON by extension)")
+    windowed(p)
+    p.add_argument("--out", required=True, help="output file: .svg, .png or .json")
+    p.add_argument("--colour", "--color", choices=("chirality", "string"), default="chirality")
+    p.set_defaults(run=_cmd_patch)
+
+    p = sub.add_parser("strings", help="distinct complete strings of a patch, with counts")
+    windowed(p)
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(run=_cmd_strings)
+
+    p = sub.add_parser("rules", help="print the substitution rules")
+    p.set_defaults(run=_cmd_rules)
+
+    p = sub.add_parser("enumerate", help="closure, configuration graph, tables; --verify cross-checks geometry")
+    p.add_argument("--verify", action="store_true", help="cross-check the rules against exact patches")
+    p.add_argument("--seed", help="seed string (default: the paper's ADa-BbBbcCcC-CBad-DaA)")
+    p.add_argument("--depth", type=_depth, default=8, help="depth of the verification patch of P (default 8)")
+    p.add_argument("--out", default="tables", help="table directory (default tables/)")
+    p.set_defaults(run=_cmd_enumerate)
+    return parser
+
+
+def main(argv=None) -> int:
+    try:
+        args = _parser().parse_args(argv)
+        if getattr(args, "out", None) and args.command == "enumerate" and not Path(args.out).is_dir():
+            raise ValueError(f"output directory does not exist: {args.out}")
+        return args.run(args)
+    except BrokenPipeError:  # output piped into head and closed early: not an error
+        sys.stderr.close()
+        return 0
+    except (_UserError, ValueError, OSError) as error:
+        message = str(error).splitlines()[0] if str(error) else type(error).__name__
+        print(f"pinsym: error: {message}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("pinsym: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

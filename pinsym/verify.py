@@ -1,0 +1,137 @@
+"""The independent cross-check of the string rules against explicit exact geometry.
+
+The rules (``pinsym.rules``) derive strings from strings; the reader (``pinsym.reader``) reads them
+off exact patches. They share no code that decides a string, so their agreement means something:
+
+(a) the complete strings of the patches are exactly the closure;
+(b) for every tile whose five children are complete one level down, ``child_strings`` of its
+    string equals the strings read off its children;
+(c) string and collar (every touching tile, in the tile's own frame) determine each other;
+(d) the counts per configuration agree with the exact frequencies: a depth-N patch of a tile of
+    configuration c holds exactly (M^N)[c, k] tiles of configuration k, of which only those
+    touching the seed's outline are unread. The complete tiles do not depend on c, so every c of
+    P's chirality must
+    satisfy (M^N)[c, k] - incomplete <= count_k <= (M^N)[c, k] for every k. The largest deviation
+    |count_k / complete - f_k| is reported beside it.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .collars import collars
+from .patches import build_patch
+from .reader import read_patch
+from .rules import child_strings
+
+__all__ = ["Check", "verify"]
+
+
+@dataclass
+class Check:
+    name: str
+    passed: bool
+    detail: str
+    seconds: float = 0.0
+    figures: dict = field(default_factory=dict)
+
+
+def _timed(fn):
+    start = time.perf_counter()
+    out = fn()
+    return out, time.perf_counter() - start
+
+
+def _strings_equal_closure(readings, closure_set) -> Check:
+    found = set()
+    for r in readings.values():
+        found |= set(r.names)
+    missing, extra = closure_set - found, found - closure_set
+    ok = not missing and not extra
+    detail = (f"{len(found)} distinct complete strings read, equal to the closure" if ok else
+              f"{len(missing)} closure strings never read, {len(extra)} read strings outside the closure")
+    return Check("(a) read strings = closure", ok, detail, figures={"read": len(found), "missing": len(missing),
+                                                                     "extra": len(extra)})
+
+
+def _children_agree(parent, child) -> Check:
+    """Tile i of ``parent`` has children 5i..5i+4 in ``child`` (both unwindowed, same seed)."""
+    p_ids = parent.string_ids
+    c_ids = child.string_ids.reshape(-1, 5)
+    usable = (p_ids >= 0) & np.all(c_ids >= 0, axis=1)
+    predicted = {k: child_strings(name) for k, name in enumerate(parent.names)}
+    child_index = {name: k for k, name in enumerate(child.names)}
+    table = np.array([[child_index.get(s, -1) for s in predicted[k]] for k in range(len(parent.names))])
+    wrong = np.any(table[p_ids[usable]] != c_ids[usable], axis=1)
+    tiles = int(usable.sum())
+    ok = tiles > 0 and not wrong.any()
+    detail = f"{tiles:,} parent tiles, {int(wrong.sum())} disagreements"
+    return Check("(b) child_strings = children read off geometry", ok, detail,
+                 figures={"parents": tiles, "disagreements": int(wrong.sum())})
+
+
+def _bijection(patch, reading) -> Check:
+    c = collars(patch, reading)
+    m = reading.tile_complete
+    pairs = set(zip(reading.string_ids[m].tolist(), c.collar_ids[m].tolist()))
+    strings = {s for s, _ in pairs}
+    shapes = {k for _, k in pairs}
+    ok = len(pairs) == len(strings) == len(shapes)
+    detail = f"{len(strings)} strings, {len(shapes)} collars, {len(pairs)} (string, collar) pairs over {int(m.sum()):,} tiles"
+    return Check("(c) string <-> collar one-to-one", ok, detail,
+                 figures={"strings": len(strings), "collars": len(shapes), "pairs": len(pairs)})
+
+
+def _frequencies(reading, depth: int, order, matrix, freqs) -> Check:
+    index = {s: i for i, s in enumerate(order)}
+    counts = np.zeros(len(order), dtype=object)
+    for name, k in zip(reading.names, np.bincount(reading.string_ids[reading.tile_complete],
+                                                  minlength=len(reading.names)).tolist()):
+        counts[index[name]] = k
+    complete = int(reading.tile_complete.sum())
+    incomplete = 5**depth - complete
+    power = np.identity(len(order), dtype=object)
+    base = np.array(matrix, dtype=object)
+    for _ in range(depth):
+        power = power.dot(base)
+    plus = [c for c, s in enumerate(order) if s[0].isupper()]  # P is a + tile: only + configurations are its own
+    fits = [c for c in plus if all(power[c] - incomplete <= counts) and all(counts <= power[c])]
+    deviation = max(abs(float(counts[i]) / complete - float(freqs[s])) for i, s in enumerate(order))
+    ok = len(fits) == len(plus)
+    detail = (f"largest |count/complete - frequency| = {deviation:.2e} over {complete:,} tiles; "
+              f"for {len(fits)} of the {len(plus)} + configurations c P could have, (M^{depth})[c] bounds every count "
+              f"within the {incomplete:,} unread boundary tiles")
+    return Check("(d) counts agree with exact frequencies", ok, detail,
+                 figures={"max_deviation": deviation, "fitting_configurations": len(fits), "incomplete": incomplete})
+
+
+def verify(closure_table: dict, order, matrix, freqs, *, depth: int = 8, second_seed: str = "rectangle",
+           show_progress: bool = False) -> list[Check]:
+    """Run (a)-(d) on a depth-``depth`` patch of P (and depth - 1 for (b), (c)) and a second seed."""
+    if depth < 3:
+        raise ValueError(f"--verify needs depth >= 3 to see complete tiles, got {depth}")
+    checks = []
+    readings = {}
+    (deep, t1) = _timed(lambda: build_patch(depth, show_progress=show_progress))
+    (readings["P"], t2) = _timed(lambda: read_patch(deep))
+    (shallow, t3) = _timed(lambda: build_patch(depth - 1))
+    (shallow_reading, t4) = _timed(lambda: read_patch(shallow))
+    (other, t5) = _timed(lambda: build_patch(depth - 1, seed=second_seed))
+    (readings[second_seed], t6) = _timed(lambda: read_patch(other))
+    a = _strings_equal_closure(readings, set(closure_table))
+    a.seconds = t1 + t2 + t5 + t6
+    a.detail += f" (P at depth {depth}: {deep.size:,} tiles; {second_seed} at depth {depth - 1}: {other.size:,} tiles)"
+    checks.append(a)
+    b, tb = _timed(lambda: _children_agree(shallow_reading, readings["P"]))
+    b.seconds = tb + t3 + t4
+    checks.append(b)
+    c, tc = _timed(lambda: _bijection(shallow, shallow_reading))
+    c.seconds = tc
+    checks.append(c)
+    d, td = _timed(lambda: _frequencies(readings["P"], depth, order, matrix, freqs))
+    d.seconds = td
+    checks.append(d)
+    return checks
