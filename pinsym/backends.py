@@ -94,6 +94,12 @@ class ExactBackend:
         values = np.array([int(q * den * extra) for q in flat], dtype=object).reshape(-1, 2)
         return values, extra
 
+    def align(self, *arrays):
+        """The arrays as int64 when all fit with room to spare, else all as Python ints."""
+        big = 2**56
+        fits = all(a.size == 0 or (abs(int(a.max())) < big and abs(int(a.min())) < big) for a in arrays)
+        return tuple(a.astype(np.int64 if fits else object) for a in arrays)
+
     def cross_sign(self, ax, ay, bx, by) -> np.ndarray:
         """Exact sign of ax*by - ay*bx, elementwise: float filter, exact integers where unsure."""
         fx, fy, gx, gy = (np.asarray(v, dtype=np.float64) for v in (ax, ay, bx, by))
@@ -103,9 +109,9 @@ class ExactBackend:
         unsure = np.abs(approx) <= bound
         if unsure.any():
             idx = np.nonzero(unsure)
-            e = [np.broadcast_to(np.asarray(v, dtype=object), approx.shape)[idx] for v in (ax, ay, bx, by)]
-            exact = e[0] * e[3] - e[1] * e[2]
-            out[idx] = np.array([(x > 0) - (x < 0) for x in exact.tolist()], dtype=np.int64)
+            e = [np.broadcast_to(np.asarray(v), approx.shape)[idx].tolist() for v in (ax, ay, bx, by)]
+            exact = [int(a) * int(d) - int(b) * int(c) for a, b, c, d in zip(*e)]
+            out[idx] = [(x > 0) - (x < 0) for x in exact]
         return out
 
     def point_ids(self, points: np.ndarray) -> np.ndarray:
@@ -155,6 +161,9 @@ class SympyBackend:
                 values[i, k] = x if hasattr(x, "to_list") else field.element(Fraction(x))
         return values, 1
 
+    def align(self, *arrays):
+        return arrays
+
     def cross_sign(self, ax, ay, bx, by) -> np.ndarray:
         ax, ay, bx, by = (np.asarray(v, dtype=object) for v in (ax, ay, bx, by))
         prod = np.asarray(ax * by - ay * bx, dtype=object)
@@ -200,6 +209,9 @@ class FloatBackend:
 
     def scale(self, points, den: int):
         return np.array([[float(Fraction(x)) for x in p] for p in points]), 1
+
+    def align(self, *arrays):
+        return arrays
 
     def cross_sign(self, ax, ay, bx, by) -> np.ndarray:
         return np.sign(ax * by - ay * bx).astype(np.int64)

@@ -73,7 +73,8 @@ def parse(text: str):
     try:
         for term in terms:
             if term.endswith("sqrt5"):
-                coefficient = term[: -len("sqrt5")].rstrip("*")
+                coefficient = term[: -len("sqrt5")]
+                coefficient = coefficient[:-1] if coefficient.endswith("*") else coefficient
                 b += Fraction(coefficient + "1" if coefficient in ("", "+", "-") else coefficient)
             else:
                 a += Fraction(term)

@@ -20,6 +20,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from . import field
 from .backends import get_backend
 from .progress import progress
 from .tiles import PROTOTILE
@@ -93,6 +94,33 @@ class Seed:
             raise ValueError("seed tiles must fill a convex outline without overlap")
         return cls(name, tiles, outline)
 
+    def transformed(self, matrix, offset, name: str | None = None) -> "Seed":
+        """The seed moved by x -> matrix x + offset (rows), exactly.
+
+        Rational entries keep it on the exact integer backend; entries of QQ<sqrt5> (for a rigid turn
+        by an odd multiple of arctan(1/2)) need the ``sympy`` backend.
+        """
+        values = [x for row in matrix for x in row] + list(offset)
+        if any(hasattr(x, "to_list") for x in values):
+            lift = lambda x: x if hasattr(x, "to_list") else field.element(Fraction(x))  # noqa: E731
+            det_sign = field.sign(lift(matrix[0][0]) * lift(matrix[1][1]) - lift(matrix[0][1]) * lift(matrix[1][0]))
+        else:
+            lift = Fraction
+            det = lift(matrix[0][0]) * lift(matrix[1][1]) - lift(matrix[0][1]) * lift(matrix[1][0])
+            det_sign = (det > 0) - (det < 0)
+        if det_sign == 0:
+            raise ValueError("a seed can only be moved by an invertible map")
+        (m00, m01), (m10, m11) = [[lift(x) for x in row] for row in matrix]
+        t0, t1 = lift(offset[0]), lift(offset[1])
+
+        def image(p):
+            x, y = lift(p[0]), lift(p[1])
+            return (m00 * x + m01 * y + t0, m10 * x + m11 * y + t1)
+
+        tiles = tuple(tuple(image(p) for p in t) for t in self.tiles)
+        outline = tuple(image(p) for p in self.outline)
+        return Seed(name or f"{self.name}'", tiles, outline if det_sign > 0 else outline[::-1])
+
 
 def _hull(points):
     """Convex hull, counter-clockwise, exact (monotone chain)."""
@@ -159,10 +187,17 @@ class Patch:
         return self.backend.to_float(self.corners, self.denominator)
 
 
+def _alike(backend, values, den, polygon):
+    """``values`` and ``polygon`` in one exact representation (same denominator and dtype)."""
+    poly, extra = backend.scale(polygon, den)
+    if extra != 1:
+        values = values.astype(object) * extra
+    return backend.align(values, poly)
+
+
 def _inside(backend, points, den, polygon, strict: bool) -> np.ndarray:
     """Points against a counter-clockwise convex polygon, by exact signs of cross products."""
-    poly, extra = backend.scale(polygon, den)
-    pts = points * extra if extra != 1 else points
+    pts, poly = _alike(backend, points, den, polygon)
     ok = np.ones(len(points), dtype=bool)
     for i in range(len(poly)):
         v, w = poly[i], poly[(i + 1) % len(poly)]
@@ -174,8 +209,7 @@ def _inside(backend, points, den, polygon, strict: bool) -> np.ndarray:
 
 def meets(backend, corners, den, window: Window) -> np.ndarray:
     """Which tiles meet the closed window: no separating axis among either polygon's edges."""
-    poly, extra = backend.scale(window.vertices, den)
-    c = corners * extra if extra != 1 else corners
+    c, poly = _alike(backend, corners, den, window.vertices)
     hit = np.ones(len(c), dtype=bool)
     for i in range(len(poly)):  # a window edge with all three corners strictly outside
         v, w = poly[i], poly[(i + 1) % len(poly)]
