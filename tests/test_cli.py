@@ -1,0 +1,67 @@
+"""The command line: outputs by extension, JSON shapes, and one-line errors with exit code 2."""
+
+import json
+
+import pytest
+
+from pinsym.cli import main
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+@pytest.mark.parametrize("ext", ["svg", "png", "json"])
+def test_patch_writes_each_format(tmp_path, capsys, ext):
+    out = tmp_path / f"p.{ext}"
+    code, text, _ = run(capsys, "patch", "--depth", "3", "--out", str(out), "--colour", "string")
+    assert code == 0 and out.stat().st_size > 0 and "125 tiles" in text
+    if ext == "json":
+        data = json.loads(out.read_text())
+        assert len(data["tiles"]) == 125 and data["tiles"][0]["A"] == ["4/25", "2/25"]
+
+
+def test_strings_json_has_the_documented_shape(capsys):
+    code, text, _ = run(capsys, "strings", "--depth", "4", "--json")
+    data = json.loads(text)
+    assert code == 0 and set(data) == {"depth", "tiles", "complete", "strings"}
+    assert data["tiles"] == 625 and sum(data["strings"].values()) == data["complete"]
+
+
+def test_enumerate_writes_tables(tmp_path, capsys):
+    code, text, _ = run(capsys, "enumerate", "--out", str(tmp_path))
+    assert code == 0 and "all checks passed" in text
+    assert (tmp_path / "configurations.json").exists()
+
+
+def test_rules_prints_the_paper_hint(capsys):
+    code, text, _ = run(capsys, "rules")
+    assert code == 0 and "A" in text and "cb" in text.replace(" ", "").replace(",", "")
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["strings", "--depth", "-1"], "depth must be >= 0"),
+    (["strings", "--depth", "2.5"], "whole number"),
+    (["strings", "--depth", "14"], "would make about"),
+    (["strings", "--depth", "3", "--window", "1", "1", "0", "0"], "empty or inverted window"),
+    (["strings", "--depth", "3", "--window", "a", "0", "1", "1"], "not an exact number"),
+    (["strings", "--depth", "3", "--seed", "hexagon"], "unknown seed"),
+    (["patch", "--depth", "3", "--out", "x.gif"], "unknown output extension"),
+    (["enumerate", "--seed", "ADa-BbBbcCcC-CBad-DaX", "--out", "."], "bad symbol"),
+    (["enumerate", "--seed", "ADa-BbBbcCcC-CBad-Da", "--out", "."], "not 360"),
+    (["enumerate", "--seed", "ADa-BbBbcCcC-CBda-DaA", "--out", "."], "not recurrent"),
+    (["enumerate", "--out", "/nonexistent/dir"], "does not exist"),
+    (["nonsense"], "invalid choice"),
+])
+def test_user_mistakes_get_one_line_and_exit_2(capsys, argv, needle):
+    code, out, err = run(capsys, *argv)
+    assert code == 2
+    assert err.count("\n") == 1 and err.startswith("pinsym: error:") and needle in err
+
+
+def test_failed_patch_leaves_no_file(tmp_path, capsys):
+    out = tmp_path / "big.svg"
+    code, _, _ = run(capsys, "patch", "--depth", "15", "--out", str(out))
+    assert code == 2 and not out.exists() and list(tmp_path.iterdir()) == []
