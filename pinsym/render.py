@@ -73,8 +73,8 @@ def _png(patch, colour: str, target: Path, size: int = 800) -> None:
     from matplotlib.collections import PolyCollection
 
     xy = patch.float_corners()
-    fig, ax = plt.subplots(figsize=(size / 100, size / 100 * 0.6), dpi=100)
-    lw = max(0.05, 40 / max(np.sqrt(len(xy)), 1))
+    fig, ax = plt.subplots(figsize=(size / 100, size / 100 * 0.55), dpi=150)
+    lw = max(0.03, 12 / max(np.sqrt(len(xy)), 1))
     ax.add_collection(PolyCollection(xy, facecolors=_colours(patch, colour), edgecolors="#222", linewidths=lw))
     ax.autoscale_view()
     ax.set_aspect("equal")
