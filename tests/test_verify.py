@@ -66,3 +66,10 @@ def test_committed_tables_are_what_the_code_generates(enumeration, tmp_path):
     for name in ("configurations.json", "configurations.csv", "schema.json"):
         assert (tmp_path / name).read_bytes() == (ROOT / "tables" / name).read_bytes(), \
             f"tables/{name} is stale: regenerate with `pinsym enumerate`"
+
+
+def test_default_verification_at_depth_8_passes(enumeration):
+    """The same checks as `pinsym enumerate --verify`: 390,625 tiles, every check passes."""
+    table, _, order, matrix, freqs = enumeration
+    result = verify_module.verify(table, order, matrix, freqs, depth=8)
+    assert all(c.passed for c in result), [c.detail for c in result if not c.passed]
