@@ -127,6 +127,28 @@ def _cmd_enumerate(args) -> int:
     return 0 if ok else 1
 
 
+def _cmd_check_table(args) -> int:
+    from .tables import TableError
+    from .vectors import check_table_file
+
+    try:
+        print(check_table_file(args.file))
+    except TableError as error:
+        message = str(error)
+        raise ValueError(message if args.file in message else f"{args.file}: {message}") from None
+    return 0
+
+
+def _cmd_vectors(args) -> int:
+    from .vectors import write_vectors
+
+    done = write_vectors(args.tables)
+    print(f"wrote {done['path']}: {done['paths']} paths ({done['steps']} steps), {done['subtrees']} subtrees,"
+          f" {done['mirrors']} mirror checks, {done['samples']} sample vectors in {done['seconds']:.2f} s;"
+          f" SHA256SUMS updated")
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="pinsym", description="Exact symbolic enumeration of pinwheel tilings.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -157,6 +179,14 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--depth", type=_depth, default=8, help="depth of the verification patch of P (default 8)")
     p.add_argument("--out", default="tables", help="table directory (default tables/)")
     p.set_defaults(run=_cmd_enumerate)
+
+    p = sub.add_parser("check-table", help="check a configuration table file; exit 2 naming its first problem")
+    p.add_argument("file", help="configurations.json, or the directory holding it")
+    p.set_defaults(run=_cmd_check_table)
+
+    p = sub.add_parser("vectors", help="write the conformance vectors (vectors.json) beside a table")
+    p.add_argument("--tables", default="tables", help="table directory (default tables/)")
+    p.set_defaults(run=_cmd_vectors)
     return parser
 
 

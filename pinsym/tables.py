@@ -20,6 +20,7 @@ import os
 import re
 import tempfile
 from fractions import Fraction
+from functools import lru_cache
 from pathlib import Path
 
 from pinsym.graph import canonical_order, frequencies
@@ -39,6 +40,7 @@ __all__ = [
     "load_table",
     "table_csv",
     "table_json",
+    "write_sums",
     "write_tables",
 ]
 
@@ -245,12 +247,23 @@ def write_tables(table: dict, out_dir) -> list[Path]:
                        (SCHEMA_FILE, _dump(SCHEMA))):
         _write_atomic(out / name, text.encode("utf-8"))
         written.append(out / name)
+    written.append(write_sums(out))
+    return written
+
+
+def write_sums(out_dir) -> Path:
+    """Rewrite ``out_dir``/SHA256SUMS (atomically) over every regular file there except itself and
+    dot-files, sorted by name, in ``sha256sum`` format; return its path.
+
+    Every writer of a file in the table directory calls this after writing, so the sums always
+    cover the directory as it is (``load_table`` checks every file listed).
+    """
+    out = Path(out_dir)
     names = sorted(p.name for p in out.iterdir()
                    if p.is_file() and p.name != SUMS_NAME and not p.name.startswith("."))
     sums = "".join(f"{_sha256(out / name)}  {name}\n" for name in names)
     _write_atomic(out / SUMS_NAME, sums.encode("utf-8"))
-    written.append(out / SUMS_NAME)
-    return written
+    return out / SUMS_NAME
 
 
 def _type_ok(value, expected: str) -> bool:
@@ -290,9 +303,82 @@ def _validate(value, schema: dict, where: str) -> None:
 
 def _fraction(text: str, where: str) -> Fraction:
     try:
-        return Fraction(text)
+        value = Fraction(text)
     except (ValueError, ZeroDivisionError):
         raise TableError(f"{where} is not an exact rational: {text!r}") from None
+    if str(value) != text:
+        raise TableError(f"{where} is {text!r}, not in canonical form {str(value)!r}")
+    return value
+
+
+def _exact_text(a: Fraction, b: Fraction) -> str:
+    """The canonical text of a + b*sqrt5, as ``pinsym.field.to_text`` writes it."""
+    if b == 0:
+        return str(a)
+    tail = "sqrt5" if abs(b) == 1 else f"{abs(b)}*sqrt5"
+    if a == 0:
+        return ("-" if b < 0 else "") + tail
+    return f"{a}{'-' if b < 0 else '+'}{tail}"
+
+
+@lru_cache(maxsize=4096)
+def _parts(text: str) -> tuple[Fraction, Fraction] | None:
+    """``(a, b)`` with text = a + b*sqrt5 in canonical form, or None when it is not."""
+    match = re.fullmatch(r"(?:(-?[0-9]+(?:/[0-9]+)?)(?=[+-])|)([+-]?)(?:([0-9]+(?:/[0-9]+)?)\*)?sqrt5",
+                         text)
+    try:
+        if match is None:
+            a, b = Fraction(text), Fraction(0)
+        else:
+            a = Fraction(match.group(1) or 0)
+            b = Fraction(match.group(3) or 1) * (-1 if match.group(2) == "-" else 1)
+    except (ValueError, ZeroDivisionError):
+        return None
+    return (a, b) if _exact_text(a, b) == text else None
+
+
+def _times(x, y):
+    return (x[0] * y[0] + 5 * x[1] * y[1], x[0] * y[1] + x[1] * y[0])
+
+
+def _sign(x) -> int:
+    a, b = x
+    if a * b >= 0:
+        return (a > 0) - (a < 0) or (b > 0) - (b < 0)
+    return (a > 0) - (a < 0) if a * a > 5 * b * b else (b > 0) - (b < 0)
+
+
+def _check_collar(row: dict) -> None:
+    """Each collar tile is a copy of the prototile (legs 1 and 2 at a right angle at A) with the
+    chirality it states, written in canonical exact form."""
+    for j, tile in enumerate(row["collar"]):
+        where = f"configuration {row['id']}: collar tile {j}"
+        corners = {}
+        for k in "ABC":
+            corners[k] = [_parts(x) for x in tile[k]]
+            if None in corners[k]:
+                raise TableError(f"{where} {k} is {tile[k]!r}, not exact values in canonical form")
+        a, b, c = corners["A"], corners["B"], corners["C"]
+        if all(x[1] == 0 for point in (a, b, c) for x in point):  # rational: the usual case
+            ux, uy, vx, vy = b[0][0] - a[0][0], b[1][0] - a[1][0], c[0][0] - a[0][0], c[1][0] - a[1][0]
+            congruent = ux * ux + uy * uy == 1 and vx * vx + vy * vy == 4 and ux * vx + uy * vy == 0
+            cross = ux * vy - uy * vx
+        else:
+            u = [(p[0] - q[0], p[1] - q[1]) for p, q in zip(b, a)]
+            v = [(p[0] - q[0], p[1] - q[1]) for p, q in zip(c, a)]
+
+            def dot(x, y):
+                p, q = _times(x[0], y[0]), _times(x[1], y[1])
+                return (p[0] + q[0], p[1] + q[1])
+
+            congruent = dot(u, u) == (1, 0) and dot(v, v) == (4, 0) and dot(u, v) == (0, 0)
+            p, q = _times(u[0], v[1]), _times(u[1], v[0])
+            cross = _sign((p[0] - q[0], p[1] - q[1]))
+        if not congruent:
+            raise TableError(f"{where} is not a copy of the prototile")
+        if "+-"[cross < 0] != tile["chirality"]:
+            raise TableError(f"{where} has chirality {tile['chirality']!r} but its corners are"
+                             f" {'+-'[cross < 0]!r}")
 
 
 def check_table(table) -> None:
@@ -300,8 +386,9 @@ def check_table(table) -> None:
 
     Checks, in order: the schema; prototile, child maps and conventions; counts; ids; strings and
     chiralities; distinct strings; child ids in range (closure); mirror symmetry; canonical order;
-    children's strings equal to the rules' child strings; frequencies positive, summing to 1, a
-    left eigenvector for 5.
+    children's strings equal to the rules' child strings; frequencies in lowest terms, positive,
+    summing to 1, a left eigenvector for 5; collar tiles copies of the prototile with the stated
+    chirality, coordinates in canonical form.
     """
     _validate(table, SCHEMA, "$")
     if table["prototile"] != PROTOTILE or table["child_maps"] != child_maps():
@@ -362,24 +449,65 @@ def check_table(table) -> None:
     for i in range(n):
         if freq[i] <= 0 or image[i] != 5 * freq[i]:
             raise TableError(f"frequencies are not a positive left eigenvector for 5 (at id {i})")
+    for row in rows:
+        _check_collar(row)
 
 
 def _check_sums(directory: Path, name: str) -> None:
     sums = directory / SUMS_NAME
+    try:
+        text = sums.read_bytes().decode("utf-8")
+    except OSError as error:
+        raise TableError(f"cannot read {SUMS_NAME}: {error.strerror}") from None
+    except UnicodeDecodeError:
+        raise TableError(f"{SUMS_NAME} is not UTF-8 text") from None
+    lines = text.split("\n")
+    if lines[-1] == "":
+        lines.pop()
     listed = {}
-    for number, line in enumerate(sums.read_text(encoding="utf-8").splitlines(), start=1):
-        match = re.fullmatch(r"([0-9a-f]{64})  (.+)", line)
+    for number, line in enumerate(lines, start=1):
+        match = re.fullmatch(r"([0-9a-f]{64})  ([^/\\\x00]+)", line)
         if not match:
             raise TableError(f"{SUMS_NAME} line {number} is malformed")
+        if match.group(2) in listed:
+            raise TableError(f"{SUMS_NAME} lists {match.group(2)!r} twice")
         listed[match.group(2)] = match.group(1)
     if name not in listed:
         raise TableError(f"{SUMS_NAME} does not list {name}")
     for listed_name, digest in sorted(listed.items()):
         path = directory / listed_name
-        if not path.is_file():
-            raise TableError(f"{SUMS_NAME} lists {listed_name}, which is missing")
-        if _sha256(path) != digest:
-            raise TableError(f"wrong checksum for {listed_name}")
+        try:
+            actual = _sha256(path) if path.is_file() else None
+        except OSError as error:
+            raise TableError(f"cannot read {listed_name}, listed in {SUMS_NAME}: {error.strerror}") from None
+        if actual is None:
+            raise TableError(f"{SUMS_NAME} lists {listed_name!r}, which is missing")
+        if actual != digest:
+            raise TableError(f"wrong checksum for {listed_name}{_damage(path)}")
+
+
+def _damage(path: Path) -> str:
+    """What else is wrong with a file whose checksum is wrong, when it is a JSON file cut short."""
+    if path.suffix != ".json":
+        return ""
+    try:
+        json.loads(path.read_bytes().decode("utf-8"))
+    except UnicodeDecodeError:
+        return " (and it is not UTF-8 text)"
+    except json.JSONDecodeError as error:
+        if error.pos >= len(error.doc.rstrip()) or error.msg.startswith("Unterminated string"):
+            return f" (and it is truncated: its JSON stops at byte {len(error.doc.encode('utf-8'))})"
+        return f" (and it is not valid JSON: {error.msg} at line {error.lineno})"
+    except (ValueError, RecursionError, OSError):
+        return " (and it is not valid JSON)"
+    return ""
+
+
+def _unique_keys(pairs):
+    keys = [k for k, _ in pairs]
+    if len(set(keys)) != len(keys):
+        raise TableError(f"key {next(k for k in keys if keys.count(k) > 1)!r} appears twice in one object")
+    return dict(pairs)
 
 
 def load_table(path) -> dict:
@@ -398,8 +526,12 @@ def load_table(path) -> dict:
     if (path.parent / SUMS_NAME).is_file():
         _check_sums(path.parent, path.name)
     try:
-        table = json.loads(data.decode("utf-8"))
-    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        table = json.loads(data.decode("utf-8"), object_pairs_hook=_unique_keys)
+    except UnicodeDecodeError:
+        raise TableError(f"{path.name} is not UTF-8 text") from None
+    except TableError as error:
+        raise TableError(f"{path.name} is not a valid table: {error}") from None
+    except (ValueError, RecursionError) as error:  # JSONDecodeError, or an integer too long
         raise TableError(f"{path.name} is not valid JSON: {error}") from None
     check_table(table)
     return table

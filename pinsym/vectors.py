@@ -1,0 +1,300 @@
+"""Conformance vectors: what any consumer of a configuration table must reproduce, from the table alone.
+
+>>> from pinsym.tables import load_table
+>>> vectors = build_vectors(load_table("tables"), table_sha256="0" * 64)
+>>> vectors["subdivision"][0]["steps"][0]
+{'id': 0, 'A': ['2', '0'], 'B': ['2', '1'], 'C': ['0', '0']}
+
+``tables/vectors.json`` is computed here from the table's ``child_maps`` and ``children`` only
+(exact ``Fraction`` arithmetic), and :func:`check_vectors` checks it against code that never reads
+those fields: the exact tile subdivision of :mod:`pinsym.tiles` and :mod:`pinsym.patches`, and the
+substitution rules on strings. A consumer in another language that reproduces every vector reads
+the table as pinsym means it.
+
+The vectors (all documented in the file's own ``conventions`` and in ``tables/README.md``):
+
+- ``subdivision``: for fixed start configurations and child-slot paths, the configuration id and
+  the exact corners A, B, C of the tile reached after each step, in the start tile's frame (the
+  start tile is the prototile; child k of a tile with affine map F is F o child_maps[k]), and the
+  ids along the same path from the start's mirror image;
+- ``subtrees``: for a few starts and depths, how many descendants of each configuration the whole
+  subtree holds and the exact sum of their corners;
+- ``mirrors``: per configuration its mirror and the mirrors of its children, which must be the
+  mirror's children;
+- ``samples``: sample points of the sampler, once its deterministic core exists (empty for now).
+
+The paths come from a fixed 32-bit linear congruential generator, so the file depends on nothing
+but the table and is byte-identical on regeneration.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from fractions import Fraction
+from pathlib import Path
+
+from .atomic import write_text
+from .tables import JSON_NAME, SCHEMA_NAME, TableError, load_table, write_sums
+
+__all__ = [
+    "VECTORS_NAME",
+    "VECTORS_SCHEMA",
+    "vector_paths",
+    "follow",
+    "subtree",
+    "build_vectors",
+    "vectors_json",
+    "write_vectors",
+    "check_vectors",
+    "check_table_file",
+]
+
+VECTORS_NAME = "vectors.json"
+VECTORS_SCHEMA = "pinsym.vectors/1"
+PATHS = 40
+MAX_LENGTH = 12
+LCG_SEED = 20240611
+SUBTREES = ((0, 5), (1, 4), (2, 3))  # (start id, depth); 5^5 = 3125 leaves at most
+
+CONVENTIONS = {
+    "table": "the vectors hold for the configurations.json whose sha256 is table.sha256 (and only"
+             " for it)",
+    "path": "path[j] is a child slot 0..4: the tile after step j+1 is child c(path[j]+1) of the"
+            " tile after step j, with configuration children[path[j]] of that tile's"
+            " configuration and affine map F o child_maps[path[j]] (F the tile's map, x -> M x + o)",
+    "steps": "steps[0] is the start tile itself, steps[j] the tile after j steps: its"
+             " configuration id and its corners A, B, C as exact rationals p/q, in the start"
+             " tile's frame, where the start tile is the prototile A(2,0) B(2,1) C(0,0)",
+    "mirror_ids": "the configuration ids along the same path from the start's mirror"
+                  " configuration: the mirror of each id in steps (corners are the same in the"
+                  " start tile's frame)",
+    "subtrees": "all 5^depth descendants of the start tile after depth steps: counts[i] of them"
+                " have configuration i, and corner_sum is the exact sum of their corners A, B, C",
+    "mirrors": "for every configuration: its mirror, and the mirrors of its children in slot"
+               " order, which are the children of the mirror",
+    "samples": "sample points of a deterministic sampler core, as decimal strings, to within"
+               " the stated absolute tolerance; empty until that core exists",
+}
+
+
+def _text(q: Fraction) -> str:
+    return str(q)
+
+
+def _lcg(seed: int):
+    """A 32-bit LCG (Numerical Recipes constants); its high 16 bits are the draws."""
+    state = seed
+    while True:
+        state = (1664525 * state + 1013904223) % 2**32
+        yield state >> 16
+
+
+def vector_paths(count: int) -> list[tuple[int, tuple[int, ...]]]:
+    """The fixed ``(start id, path)`` pairs: path i has length ``i % 13``; start and slots drawn
+    from the LCG.
+
+    >>> vector_paths(108)[:2]
+    [(3, ()), (48, (0,))]
+    """
+    draw = _lcg(LCG_SEED)
+    out = []
+    for i in range(PATHS):
+        start = next(draw) % count
+        out.append((start, tuple(next(draw) % 5 for _ in range(i % (MAX_LENGTH + 1)))))
+    return out
+
+
+def _child_maps(table: dict):
+    return [([[Fraction(x) for x in row] for row in m["matrix"]], [Fraction(x) for x in m["offset"]])
+            for m in table["child_maps"]]
+
+
+def _compose(outer, inner):
+    """outer o inner for affine maps (M, o): x -> M_outer (M_inner x + o_inner) + o_outer."""
+    (m, o), (n, p) = outer, inner
+    return ([[m[i][0] * n[0][j] + m[i][1] * n[1][j] for j in range(2)] for i in range(2)],
+            [m[i][0] * p[0] + m[i][1] * p[1] + o[i] for i in range(2)])
+
+
+def _corners(table: dict, f) -> dict:
+    m, o = f
+    out = {}
+    for k in "ABC":
+        x, y = (Fraction(v) for v in table["prototile"][k])
+        out[k] = [m[0][0] * x + m[0][1] * y + o[0], m[1][0] * x + m[1][1] * y + o[1]]
+    return out
+
+
+_IDENTITY = ([[Fraction(1), Fraction(0)], [Fraction(0), Fraction(1)]], [Fraction(0), Fraction(0)])
+
+
+def follow(table: dict, start: int, path) -> list[dict]:
+    """The tiles along ``path`` from configuration ``start``: id and exact corners after each step.
+
+    >>> from pinsym.tables import load_table
+    >>> follow(load_table("tables"), 0, [2])[1]["A"]
+    ['9/5', '2/5']
+    """
+    rows, maps = table["configurations"], _child_maps(table)
+    config, f = start, _IDENTITY
+    steps = []
+    for k in (None, *path):
+        if k is not None:
+            config, f = rows[config]["children"][k], _compose(f, maps[k])
+        steps.append({"id": config, **{p: [_text(v) for v in xy] for p, xy in _corners(table, f).items()}})
+    return steps
+
+
+def subtree(table: dict, start: int, depth: int) -> dict:
+    """Counts by configuration and the exact corner sum of all ``5**depth`` descendants of ``start``."""
+    rows, maps = table["configurations"], _child_maps(table)
+    level = [(start, _IDENTITY)]
+    for _ in range(depth):
+        level = [(rows[c]["children"][k], _compose(f, maps[k])) for c, f in level for k in range(5)]
+    counts = [0] * len(rows)
+    total = {p: [Fraction(0), Fraction(0)] for p in "ABC"}
+    for c, f in level:
+        counts[c] += 1
+        for p, (x, y) in _corners(table, f).items():
+            total[p][0] += x
+            total[p][1] += y
+    return {"start": start, "depth": depth, "tiles": len(level), "counts": counts,
+            "corner_sum": {p: [_text(v) for v in xy] for p, xy in total.items()}}
+
+
+def _samples_section() -> dict:
+    return {
+        "status": "pending: no deterministic sampler core to generate them from yet",
+        "tolerance": None,
+        "vectors": [],
+    }
+
+
+def build_vectors(table: dict, table_sha256: str) -> dict:
+    """The conformance vectors of a (checked) table; ``table_sha256`` is its file's digest."""
+    rows = table["configurations"]
+    subdivision = []
+    for start, path in vector_paths(len(rows)):
+        steps = follow(table, start, path)
+        mirror = follow(table, rows[start]["mirror"], path)
+        subdivision.append({"start": start, "path": list(path), "steps": steps,
+                            "mirror_ids": [s["id"] for s in mirror]})
+    mirrors = [{"id": r["id"], "mirror": r["mirror"],
+                "children_mirrors": [rows[c]["mirror"] for c in r["children"]]} for r in rows]
+    return {
+        "schema": VECTORS_SCHEMA,
+        "table": {"file": JSON_NAME, "schema": SCHEMA_NAME, "sha256": table_sha256,
+                  "count": len(rows)},
+        "conventions": dict(sorted(CONVENTIONS.items())),
+        "subdivision": subdivision,
+        "subtrees": [subtree(table, start, depth) for start, depth in SUBTREES],
+        "mirrors": mirrors,
+        "samples": _samples_section(),
+    }
+
+
+def vectors_json(vectors: dict) -> str:
+    """The canonical text: ``indent=1`` JSON, ``\\n`` line ends, as for the table."""
+    return json.dumps(vectors, indent=1, ensure_ascii=False) + "\n"
+
+
+def write_vectors(table_dir="tables") -> dict:
+    """What ``pinsym vectors`` does: load and check the table in ``table_dir``, write
+    ``vectors.json`` beside it atomically, and rewrite SHA256SUMS to cover it.
+
+    Returns ``{"path", "paths", "steps", "subtrees", "mirrors", "samples", "seconds"}``.
+    """
+    start = time.perf_counter()
+    directory = Path(table_dir)
+    table = load_table(directory / JSON_NAME)
+    digest = hashlib.sha256((directory / JSON_NAME).read_bytes()).hexdigest()
+    vectors = build_vectors(table, digest)
+    path = directory / VECTORS_NAME
+    write_text(path, vectors_json(vectors))
+    write_sums(directory)
+    return {"path": path, "paths": len(vectors["subdivision"]),
+            "steps": sum(len(v["steps"]) for v in vectors["subdivision"]),
+            "subtrees": len(vectors["subtrees"]), "mirrors": len(vectors["mirrors"]),
+            "samples": len(vectors["samples"]["vectors"]), "seconds": time.perf_counter() - start}
+
+
+def check_vectors(vectors: dict) -> list[str]:
+    """Check vectors against pinsym's own geometry and rules (not the table): one message per failure.
+
+    Corners are re-derived with :class:`pinsym.tiles.Tile` (subdivision by the DESIGN weights, over
+    QQ<sqrt5>) and with the exact integer patches; ids with the substitution rules on strings and
+    the canonical ids of the configuration graph.
+    """
+    from .graph import canonical_ids, configuration_graph
+    from .patches import build_patch
+    from .rules import child_strings
+    from .strings import chirality_of, mirror_string
+    from .tiles import Tile
+
+    ids = canonical_ids(configuration_graph())
+    string_of = {i: s for s, i in ids.items()}
+    failures = []
+    if vectors["table"]["count"] != len(ids):
+        failures.append(f"table count {vectors['table']['count']}, the rules give {len(ids)}")
+    flip = {"+": "-", "-": "+"}
+    for n, vector in enumerate(vectors["subdivision"]):
+        tile, s = Tile.prototile(), string_of[vector["start"]]
+        own = chirality_of(s)
+        for j, step in enumerate(vector["steps"]):
+            if j:
+                k = vector["path"][j - 1]
+                tile, s = tile.children()[k], child_strings(s)[k]
+            corners = dict(zip("ABC", tile.as_text()))
+            if step != {"id": ids[s], **corners}:
+                failures.append(f"subdivision {n} step {j}: expected {ids[s]} {corners}, vector {step}")
+            if vector["mirror_ids"][j] != ids[mirror_string(s)]:
+                failures.append(f"subdivision {n} step {j}: mirror id {vector['mirror_ids'][j]}")
+            if chirality_of(s) != (own if tile.chirality > 0 else flip[own]):
+                failures.append(f"subdivision {n} step {j}: chirality disagrees with the corners")
+    for n, vector in enumerate(vectors["subtrees"]):
+        level = [string_of[vector["start"]]]
+        for _ in range(vector["depth"]):
+            level = [t for s in level for t in child_strings(s)]
+        counts = [0] * len(ids)
+        for s in level:
+            counts[ids[s]] += 1
+        patch = build_patch(vector["depth"], backend="exact")
+        sums = patch.corners.sum(axis=0)
+        corner_sum = {p: [_text(Fraction(int(v), patch.denominator)) for v in sums[i]]
+                      for i, p in enumerate("ABC")}
+        if counts != vector["counts"] or corner_sum != vector["corner_sum"]:
+            failures.append(f"subtree {n} (start {vector['start']}, depth {vector['depth']}) disagrees")
+    for vector in vectors["mirrors"]:
+        s = string_of[vector["id"]]
+        if (vector["mirror"] != ids[mirror_string(s)] or vector["children_mirrors"]
+                != [ids[mirror_string(t)] for t in child_strings(s)]):
+            failures.append(f"mirrors: configuration {vector['id']} disagrees")
+    return failures
+
+
+def check_table_file(path) -> str:
+    """What ``pinsym check-table`` does: :func:`pinsym.tables.load_table` (checksums, schema and
+    every content check), then the file must be exactly its canonical JSON text, so an edit that
+    leaves the content valid (re-indenting, a changed byte of whitespace) is still reported.
+
+    Returns a one-line summary; raises ``TableError`` naming the first problem.
+    """
+    from .tables import table_json
+
+    path = Path(path)
+    if path.is_dir():
+        path = path / JSON_NAME
+    table = load_table(path)
+    data = path.read_bytes()
+    canonical = table_json(table).encode("utf-8")
+    if data != canonical:
+        line = next((i for i, (a, b) in enumerate(zip(data.split(b"\n"), canonical.split(b"\n")), 1)
+                     if a != b), min(data.count(b"\n"), canonical.count(b"\n")) + 1)
+        raise TableError(f"{path.name} is not in canonical form (first difference on line {line})")
+    sums = path.parent / "SHA256SUMS"
+    checked = "checksums verified" if sums.is_file() else "no SHA256SUMS beside it"
+    by = table["count_by_chirality"]
+    return (f"{path}: OK: {table['schema']}, {table['count']} configurations ({by['+']} '+',"
+            f" {by['-']} '-'), closed, mirror-symmetric, exact frequencies; {checked}")
