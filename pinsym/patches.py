@@ -27,8 +27,8 @@ from .tiles import PROTOTILE
 
 __all__ = ["Seed", "Window", "Patch", "build_patch", "estimate_tiles", "SEEDS", "MAX_TILES"]
 
-MAX_TILES = 20_000_000
-BYTES_PER_TILE = 600  # corners, points, keys and strings of one tile while reading, measured roughly
+MAX_TILES = 10_000_000  # about 11 GB at the peak of reading: fits the 24 GiB machines this runs on
+BYTES_PER_TILE = 1_100  # peak while reading, measured with tracemalloc at depth 8: 1,029 bytes a tile
 
 
 def _area2(poly) -> Fraction:

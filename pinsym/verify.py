@@ -24,6 +24,7 @@ import numpy as np
 
 from .collars import collars
 from .patches import build_patch
+from .progress import progress
 from .reader import read_patch
 from .rules import child_strings
 
@@ -115,12 +116,21 @@ def verify(closure_table: dict, order, matrix, freqs, *, depth: int = 8, second_
         raise ValueError(f"--verify needs depth >= 3 to see complete tiles, got {depth}")
     checks = []
     readings = {}
-    (deep, t1) = _timed(lambda: build_patch(depth, show_progress=show_progress))
-    (readings["P"], t2) = _timed(lambda: read_patch(deep))
-    (shallow, t3) = _timed(lambda: build_patch(depth - 1))
-    (shallow_reading, t4) = _timed(lambda: read_patch(shallow))
-    (other, t5) = _timed(lambda: build_patch(depth - 1, seed=second_seed))
-    (readings[second_seed], t6) = _timed(lambda: read_patch(other))
+    steps = {
+        "deep": lambda: build_patch(depth),
+        "deep reading": lambda: read_patch(built["deep"]),
+        "shallow": lambda: build_patch(depth - 1),
+        "shallow reading": lambda: read_patch(built["shallow"]),
+        "other": lambda: build_patch(depth - 1, seed=second_seed),
+        "other reading": lambda: read_patch(built["other"]),
+    }
+    built, took = {}, {}
+    for name in progress(steps, "reading patches", enabled=show_progress):
+        built[name], took[name] = _timed(steps[name])
+    deep, shallow, other = built["deep"], built["shallow"], built["other"]
+    readings["P"], readings[second_seed] = built["deep reading"], built["other reading"]
+    shallow_reading = built["shallow reading"]
+    t1, t2, t3, t4, t5, t6 = (took[k] for k in steps)
     a = _strings_equal_closure(readings, set(closure_table))
     a.seconds = t1 + t2 + t5 + t6
     a.detail += f" (P at depth {depth}: {deep.size:,} tiles; {second_seed} at depth {depth - 1}: {other.size:,} tiles)"

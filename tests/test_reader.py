@@ -134,3 +134,16 @@ class TestInvariance:
         image = [[(m[0][0] * x + m[0][1] * y + offset[0], m[1][0] * x + m[1][1] * y + offset[1]) for x, y in t]
                  for t in rational(plain)]
         assert rational(moved) == image
+
+
+class TestRandomWindows:
+    @settings(max_examples=30, deadline=None)
+    @given(st.integers(3, 14), st.fractions(F(1, 10), F(19, 10), max_denominator=10**4),
+           st.fractions(F(1, 100), F(1, 2), max_denominator=10**4), st.integers(1, 40))
+    def test_every_window_reads_full_turns_and_only_closure_strings(self, depth, x, y, tiles_across):
+        """Anywhere in P, at any depth: every complete point closes into 360 degrees (or the reader
+        raises), and every string read is one of the closure's."""
+        side = F(tiles_across, 5 ** (depth // 2 + 1))
+        window = Window.box(x, y, x + side, y + side)
+        found = string_counts(build_patch(depth, window=window))
+        assert set(found) <= set(closure())
