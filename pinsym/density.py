@@ -1,0 +1,223 @@
+"""Densities for the sampler: a callable, a 2-D array, or a greyscale image file.
+
+A density is a non-negative function on the unit square; only its shape matters (the sampler
+normalises it to the requested number of points). Arrays and images are piecewise constant on their
+pixels, with row 0 at the top (y = 1), as an image is displayed. The sampler needs three things of
+a density: values at points, an upper bound over boxes (to decide where tiles must be refined) and
+its integral over the window; for arrays and images all three are exact.
+
+>>> d = as_density(np.array([[0.0, 1.0], [1.0, 2.0]]))
+>>> float(d.integral((0, 0, 1, 1)))
+1.0
+
+Bad input raises ``ValueError`` with a one-line message: a negative value, NaN, a density that is
+zero everywhere (in the window), or a file that is not an image.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+__all__ = ["GridDensity", "CallableDensity", "as_density", "invert", "load_image"]
+
+UNIT_SQUARE = (0.0, 0.0, 1.0, 1.0)
+CALLABLE_GRID = 256
+
+
+def _check_values(values: np.ndarray, what: str) -> None:
+    if values.size == 0:
+        raise ValueError(f"{what} is empty")
+    if np.isnan(values).any():
+        raise ValueError(f"{what} contains NaN")
+    if np.isinf(values).any():
+        raise ValueError(f"{what} is infinite somewhere")
+    if (values < 0).any():
+        raise ValueError(f"{what} is negative somewhere")
+    if not (values > 0).any():
+        raise ValueError(f"{what} is zero everywhere")
+
+
+def _max_pyramid(grid: np.ndarray) -> list[np.ndarray]:
+    """Level l holds the maximum over blocks of 2^l x 2^l pixels (edge blocks may be partial)."""
+    levels = [grid]
+    while max(levels[-1].shape) > 1:
+        g = levels[-1]
+        h, w = g.shape
+        g = np.pad(g, ((0, h % 2), (0, w % 2)), mode="edge")
+        levels.append(np.maximum.reduce([g[0::2, 0::2], g[1::2, 0::2], g[0::2, 1::2], g[1::2, 1::2]]))
+    return levels
+
+
+@dataclass(frozen=True)
+class GridDensity:
+    """A piecewise-constant density on an ``h x w`` pixel grid over the unit square (row 0 on top).
+
+    >>> GridDensity.from_array(np.ones((4, 4))).values(np.array([0.5]), np.array([0.5]))
+    array([1.])
+    """
+
+    grid: np.ndarray
+    pyramid: tuple
+
+    @classmethod
+    def from_array(cls, array, what: str = "density") -> "GridDensity":
+        grid = np.asarray(array, dtype=float)
+        if grid.ndim != 2:
+            raise ValueError(f"{what} must be a 2-D array, got shape {grid.shape}")
+        _check_values(grid, what)
+        grid = np.ascontiguousarray(grid)
+        return cls(grid, tuple(_max_pyramid(grid)))
+
+    def values(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """The density at points ``(x, y)`` (arrays of any one shape; outside the square: clamped)."""
+        h, w = self.grid.shape
+        col = np.clip(x * w, 0, w - 1).astype(np.intp)
+        row = np.clip((1.0 - y) * h, 0, h - 1).astype(np.intp)
+        return self.grid[row, col]
+
+    def upper_bound(self, lx, ly, hx, hy) -> np.ndarray:
+        """An upper bound of the density over each box ``[lx, hx] x [ly, hy]``: the maximum over the
+        2 x 2 block of the finest pyramid level whose cells cover the box."""
+        h, w = self.grid.shape
+        c0 = np.clip(np.floor(lx * w), 0, w - 1).astype(np.int64)
+        c1 = np.clip(np.floor(hx * w), 0, w - 1).astype(np.int64)
+        r0 = np.clip(np.floor((1.0 - hy) * h), 0, h - 1).astype(np.int64)
+        r1 = np.clip(np.floor((1.0 - ly) * h), 0, h - 1).astype(np.int64)
+        span = np.maximum(c1 - c0, r1 - r0)
+        level = np.zeros(span.shape, dtype=np.int64)
+        nz = span > 0
+        level[nz] = np.floor(np.log2(span[nz])).astype(np.int64) + 1
+        level = np.minimum(level, len(self.pyramid) - 1)
+        out = np.empty(len(lx))
+        for lv in np.unique(level):
+            sel = np.flatnonzero(level == lv)
+            g = self.pyramid[lv]
+            gh, gw = g.shape
+            a0, a1 = c0[sel] >> lv, np.minimum(c1[sel] >> lv, gw - 1)
+            b0, b1 = r0[sel] >> lv, np.minimum(r1[sel] >> lv, gh - 1)
+            out[sel] = np.maximum(np.maximum(g[b0, a0], g[b0, a1]), np.maximum(g[b1, a0], g[b1, a1]))
+        return out
+
+    def integral(self, window=UNIT_SQUARE) -> float:
+        x0, y0, x1, y1 = window
+        h, w = self.grid.shape
+        xe = np.linspace(0.0, 1.0, w + 1)
+        ye = 1.0 - np.linspace(0.0, 1.0, h + 1)  # row r spans [ye[r+1], ye[r]]
+        wx = np.clip(np.minimum(xe[1:], x1) - np.maximum(xe[:-1], x0), 0.0, None)
+        wy = np.clip(np.minimum(ye[:-1], y1) - np.maximum(ye[1:], y0), 0.0, None)
+        return float(wy @ self.grid @ wx)
+
+    def maximum(self, window=UNIT_SQUARE) -> float:
+        x0, y0, x1, y1 = window
+        return float(self.upper_bound(*(np.array([v]) for v in (x0, y0, x1, y1)))[0])
+
+
+@dataclass(frozen=True)
+class CallableDensity:
+    """A density given as a function of an ``(m, 2)`` array of points returning ``m`` values.
+
+    Bounds and the integral come from a ``CALLABLE_GRID``-square grid of evaluations (corners and
+    centres, maxima dilated by one cell), so they are estimates: exact sampling needs a density
+    that does not peak sharply between grid points. Use an array for exact bounds.
+    """
+
+    function: Callable
+    bound: GridDensity
+    mean_grid: GridDensity
+
+    @classmethod
+    def from_callable(cls, function) -> "CallableDensity":
+        g = CALLABLE_GRID
+        t = np.linspace(0.0, 1.0, g + 1)
+        corners = np.stack(np.meshgrid(t, 1.0 - t), axis=-1).reshape(-1, 2)
+        c = (np.arange(g) + 0.5) / g
+        centres = np.stack(np.meshgrid(c, 1.0 - c), axis=-1).reshape(-1, 2)
+        vc = cls._call(function, corners).reshape(g + 1, g + 1)
+        vm = cls._call(function, centres).reshape(g, g)
+        _check_values(np.concatenate([vc.ravel(), vm.ravel()]), "density")
+        cell = np.maximum.reduce([vc[:-1, :-1], vc[1:, :-1], vc[:-1, 1:], vc[1:, 1:], vm])
+        padded = np.pad(cell, 1, mode="edge")
+        dilated = np.maximum.reduce(
+            [padded[i : i + g, j : j + g] for i in range(3) for j in range(3)]
+        )
+        return cls(function, GridDensity.from_array(dilated), GridDensity.from_array(vm))
+
+    @staticmethod
+    def _call(function, xy: np.ndarray) -> np.ndarray:
+        values = np.asarray(function(xy), dtype=float)
+        if values.shape != (xy.shape[0],):
+            raise ValueError(
+                f"density function must map an (m, 2) array to m values, got shape {values.shape}"
+            )
+        return values
+
+    def values(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+        xy = np.column_stack([np.clip(x, 0, 1).ravel(), np.clip(y, 0, 1).ravel()])
+        values = self._call(self.function, xy)
+        if np.isnan(values).any() or (values < 0).any():
+            raise ValueError("density function returned a negative value or NaN")
+        return values.reshape(np.shape(x))
+
+    def upper_bound(self, lx, ly, hx, hy) -> np.ndarray:
+        return self.bound.upper_bound(lx, ly, hx, hy)
+
+    def integral(self, window=UNIT_SQUARE) -> float:
+        return self.mean_grid.integral(window)
+
+    def maximum(self, window=UNIT_SQUARE) -> float:
+        return self.bound.maximum(window)
+
+
+def load_image(path) -> np.ndarray:
+    """The greyscale values of an image file, scaled to [0, 1] (1 = white)."""
+    from PIL import Image, UnidentifiedImageError
+
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise ValueError(f"density file {path!r} does not exist")
+    try:
+        with Image.open(path) as image:
+            grey = image.convert("L") if image.mode not in ("I", "I;16", "F") else image.convert("F")
+            values = np.asarray(grey, dtype=float)
+    except (UnidentifiedImageError, OSError, SyntaxError) as exc:
+        raise ValueError(f"density file {path!r} is not an image ({type(exc).__name__})") from None
+    return values / (255.0 if grey.mode == "L" else max(values.max(), 1.0))
+
+
+def invert(values: np.ndarray, top: float | None = None) -> np.ndarray:
+    """``top - values``: dark becomes dense. ``top`` defaults to the array's maximum (1 for images).
+
+    >>> invert(np.array([[0.0, 0.25], [1.0, 0.5]])).tolist()
+    [[1.0, 0.75], [0.0, 0.5]]
+    """
+    values = np.asarray(values, dtype=float)
+    return (values.max() if top is None else top) - values
+
+
+def as_density(density, *, invert_values: bool = False):
+    """The sampler's density object for ``density``: ``None`` (uniform), a callable, a 2-D array,
+    a density object, or a path to a greyscale image. Brighter is denser; ``invert_values`` makes
+    darker denser (images are inverted against white, arrays against their maximum)."""
+    if density is None:
+        if invert_values:
+            raise ValueError("invert needs a density")
+        return None
+    if isinstance(density, (GridDensity, CallableDensity)):
+        return density
+    if isinstance(density, (str, os.PathLike)):
+        values = load_image(density)
+        _check_values(values, "density image")
+        return GridDensity.from_array(invert(values, 1.0) if invert_values else values, "density image")
+    if callable(density):
+        if invert_values:
+            raise ValueError("invert applies to arrays and images, not to functions")
+        return CallableDensity.from_callable(density)
+    array = np.asarray(density, dtype=float)
+    if invert_values:
+        _check_values(array, "density")
+        array = invert(array)
+    return GridDensity.from_array(array)

@@ -1,0 +1,721 @@
+"""A table-driven pinwheel point sampler: one point per tile, at its configuration's offset.
+
+The sampler reads ``tables/configurations.json`` (ids, children, child maps, frequencies), never the
+geometry code. A tile is an affine map F of the prototile P and a configuration id; child k of a
+tile is F composed with the table's child map k, with the configuration the table names.
+
+>>> pts = sample(1000, seed=1, table=chirality_table(), placement="centroid")
+>>> pts.shape, bool(((pts >= 0) & (pts < 1)).all())
+((1000, 2), True)
+
+How a realisation is drawn (and why the estimators are unbiased):
+
+1. A rigid motion and a scale: a uniform angle, and tiles of area ``1/lambda`` where ``lambda`` is
+   the intensity asked for.
+2. The tile containing the window's centre: its configuration drawn by frequency, the centre
+   uniform inside it. Parents are then drawn upwards, each from ``P(parent p, slot k | child c)``
+   proportional to ``frequency(p) [children(p)[k] == c]``, until a supertile contains the window.
+   This is exactly the tiling's translation-invariant (hull) measure seen from the window's centre,
+   rotated uniformly; every tile is refined top-down only where the window (and density) need it.
+3. A progressive rank per tile: the digits of its slots in its ancestors, finest digit first, with
+   the children of each configuration ordered so that the first child's point is nearest to the
+   parent's point and each next one is farthest from those before (``child_order``). The leaves
+   sorted by rank are a progressive sequence: any prefix is balanced in every supertile (floor or
+   ceiling of its share), so a uniform ``n`` between levels leaves no seams.
+
+With a density, the intensity is ``I(x) = n rho(x) / integral(rho)``; the point of a tile at level h
+(area ``a_h = 5^h a_0``) is considered iff ``1/5 < I(x) a_h <= 1`` (or at the coarsest level used)
+and kept iff its rank is below ``I(x) a_h``. Ranks of a typical tile are uniform, so the kept points
+have intensity exactly ``I``: ``sum g(x_i) / I(x_i)`` estimates ``integral(g)`` without bias, and the
+expected count is ``n``. For uniform sampling the first ``n`` leaves in the window by rank are
+returned (exactly ``n`` points), from leaves slightly denser than ``n`` per window area.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import time
+import weakref
+from dataclasses import dataclass, field
+from fractions import Fraction
+from functools import lru_cache
+
+import numpy as np
+from scipy.stats import qmc
+
+from . import density as _density
+
+__all__ = [
+    "MAX_POINTS",
+    "PLACEMENTS",
+    "Tiling",
+    "tiling_from_table",
+    "chirality_table",
+    "load_tiling",
+    "child_order",
+    "sample",
+    "sample_intensity",
+    "patch",
+    "PinwheelEngine",
+    "write_points",
+    "sample_command",
+]
+
+MAX_POINTS = 10**8
+PLACEMENTS = ("optimized", "centroid", "fixed-point", "vertex")
+TABLE_SCHEMA = "pinsym.configurations/1"
+DEFAULT_TABLE = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "tables", "configurations.json")
+MIN_HEIGHT = 8  # rank digits that are exactly uniform; the rest perturb a rank by < 5**-8
+EXPAND_LEVELS = 4  # uniform sampling expands the last levels from a per-configuration table
+EXPAND_ADAPTIVE = 3  # and adaptive sampling too, over a smaller subtree
+
+
+def _fraction(text) -> Fraction:
+    try:
+        return Fraction(str(text))
+    except (ValueError, ZeroDivisionError):
+        raise ValueError(f"table value {text!r} is not an exact number") from None
+
+
+@dataclass(frozen=True, eq=False)
+class Tiling:
+    """The table as arrays: child maps ``x -> lin[k] @ x + off[k]``, ``children[c, k]``, frequencies,
+    chirality (+1/-1) and the prototile's corners A, B, C; ``exact`` keeps the maps as Fractions."""
+
+    lin: np.ndarray
+    off: np.ndarray
+    children: np.ndarray
+    frequency: np.ndarray
+    chirality: np.ndarray
+    prototile: np.ndarray
+    exact: dict = field(repr=False)
+    parents: tuple = field(repr=False)
+    digest: str = ""
+
+    @property
+    def count(self) -> int:
+        return len(self.children)
+
+
+def tiling_from_table(table: dict) -> Tiling:
+    """Check and convert a parsed ``pinsym.configurations/1`` table.
+
+    >>> tiling_from_table(chirality_table()).count
+    2
+    """
+    if not isinstance(table, dict) or table.get("schema") != TABLE_SCHEMA:
+        raise ValueError(f"not a {TABLE_SCHEMA} table")
+    proto = {k: tuple(_fraction(v) for v in table["prototile"][k]) for k in "ABC"}
+    maps = table["child_maps"]
+    if len(maps) != 5:
+        raise ValueError(f"table has {len(maps)} child maps, expected 5")
+    mats = [[[_fraction(v) for v in row] for row in m["matrix"]] for m in maps]
+    offs = [[_fraction(v) for v in m["offset"]] for m in maps]
+    for m, mat in zip(maps, mats):
+        det = mat[0][0] * mat[1][1] - mat[0][1] * mat[1][0]
+        if (det < 0) != bool(m["mirrored"]):
+            raise ValueError(f"child map {m['child']}: mirrored flag disagrees with its determinant")
+    configs = sorted(table["configurations"], key=lambda c: c["id"])
+    n = len(configs)
+    if [c["id"] for c in configs] != list(range(n)) or table.get("count", n) != n:
+        raise ValueError("configuration ids must be 0..count-1")
+    children = np.array([c["children"] for c in configs], dtype=np.int64)
+    if children.shape != (n, 5) or children.min() < 0 or children.max() >= n:
+        raise ValueError("every configuration needs 5 children with valid ids")
+    chir = np.array([1 if c["chirality"] == "+" else -1 for c in configs], dtype=np.int64)
+    mirrored = np.array([bool(m["mirrored"]) for m in maps])
+    expect = np.where(mirrored[None, :], -chir[:, None], chir[:, None])
+    if (chir[children] != expect).any():
+        raise ValueError("a child's chirality disagrees with its child map")
+    freq = [_fraction(c["frequency"]) for c in configs]
+    if sum(freq) != 1 or min(freq) <= 0:
+        raise ValueError("frequencies must be positive and sum to 1")
+    inflow = [Fraction(0)] * n
+    for p in range(n):
+        for c in children[p]:
+            inflow[c] += freq[p]
+    if any(inflow[c] != 5 * freq[c] for c in range(n)):
+        raise ValueError("frequencies are not the Perron-Frobenius vector of the children")
+    parents = []
+    for c in range(n):
+        p, k = np.nonzero(children == c)
+        w = np.array([float(freq[i]) for i in p])
+        parents.append((p, k, np.cumsum(w) / w.sum()))
+    return Tiling(
+        lin=np.array([[[float(v) for v in row] for row in mat] for mat in mats]),
+        off=np.array([[float(v) for v in o] for o in offs]),
+        children=children,
+        frequency=np.array([float(f) for f in freq]),
+        chirality=chir,
+        prototile=np.array([[float(v) for v in proto[k]] for k in "ABC"]),
+        exact={"prototile": proto, "matrix": mats, "offset": offs},
+        parents=tuple(parents),
+        digest=_digest(table, configs),
+    )
+
+
+def _digest(table: dict, configs: list) -> str:
+    """sha256 of what the sampler reads (prototile, child maps, children, chirality, frequency), so
+    placements can tell which table they were computed for."""
+    core = {
+        "prototile": table["prototile"],
+        "child_maps": table["child_maps"],
+        "configurations": [[c["id"], c["children"], c["chirality"], c["frequency"]] for c in configs],
+    }
+    text = json.dumps(core, sort_keys=True, separators=(",", ":"))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def chirality_table() -> dict:
+    """The coarsest table of the format: configurations told apart by chirality alone.
+
+    It is a valid substitution (2 configurations, frequencies 1/2) and is what the tests run on
+    when the real table is absent.
+    """
+    children = [("c1", True, (("2/5", "1/5"), ("1/5", "-2/5")), ("0", "0")),
+                ("c2", True, (("2/5", "1/5"), ("1/5", "-2/5")), ("1", "0")),
+                ("c3", False, (("2/5", "-1/5"), ("1/5", "2/5")), ("1", "0")),
+                ("c4", False, (("-2/5", "1/5"), ("-1/5", "-2/5")), ("8/5", "4/5")),
+                ("c5", True, (("-1/5", "2/5"), ("2/5", "1/5")), ("2", "0"))]
+    return {
+        "schema": TABLE_SCHEMA,
+        "conventions": {"note": "synthetic: chirality only"},
+        "prototile": {"A": ["2", "0"], "B": ["2", "1"], "C": ["0", "0"], "D": ["1", "0"]},
+        "child_maps": [
+            {"child": name, "mirrored": m, "matrix": [list(r) for r in mat], "offset": list(o)}
+            for name, m, mat, o in children
+        ],
+        "count": 2,
+        "configurations": [
+            {"id": 0, "string": "+", "chirality": "+", "mirror": 1, "children": [1, 1, 0, 0, 1],
+             "frequency": "1/2", "collar": []},
+            {"id": 1, "string": "-", "chirality": "-", "mirror": 0, "children": [0, 0, 1, 1, 0],
+             "frequency": "1/2", "collar": []},
+        ],
+    }
+
+
+def _read_table(path) -> dict:
+    try:
+        from .tables import load_table
+    except ImportError:
+        load_table = None
+    if load_table is not None:
+        return load_table(path)
+    with open(path, encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+@lru_cache(maxsize=4)
+def _cached_tiling(path: str, mtime: float) -> Tiling:
+    return tiling_from_table(_read_table(path))
+
+
+def load_tiling(path=None) -> Tiling:
+    """The tiling of ``tables/configurations.json`` (or ``path``), cached while the file is unchanged."""
+    path = os.fspath(path or DEFAULT_TABLE)
+    if not os.path.isfile(path):
+        raise ValueError(f"no configuration table at {path}")
+    return _cached_tiling(path, os.path.getmtime(path))
+
+
+# ---------------------------------------------------------------------------------------------
+# Placements and the progressive child order
+
+
+def child_order(tiling: Tiling, offsets: np.ndarray) -> np.ndarray:
+    """``rank_digit[c, k]``: the position of child k in configuration c's progressive order.
+
+    First the child whose point is nearest the parent's point (with a self-coincident placement,
+    the child that keeps the parent's point), then greedily the child farthest from those chosen,
+    measured in the parent's frame; ties go to the lower slot.
+    """
+    digits = np.empty(tiling.children.shape, dtype=np.int64)
+    for c in range(tiling.count):
+        q = np.einsum("kab,kb->ka", tiling.lin, offsets[tiling.children[c]]) + tiling.off
+        d_parent = np.round(np.linalg.norm(q - offsets[c], axis=1), 12)
+        order = [int(np.argmin(d_parent))]
+        while len(order) < 5:
+            rest = [k for k in range(5) if k not in order]
+            gap = [round(min(float(np.linalg.norm(q[k] - q[j])) for j in order), 12) for k in rest]
+            order.append(rest[int(np.argmax(gap))])
+        digits[c, order] = np.arange(5)
+    return digits
+
+
+@dataclass(frozen=True, eq=False)
+class _Layout:
+    """A placement bound to a tiling: offsets, rank digits, and per-configuration tables of the
+    descendants of a tile a few levels down (in the tile's frame)."""
+
+    tiling: Tiling
+    offsets: np.ndarray
+    digits: np.ndarray
+    tables: dict = field(default_factory=dict)
+
+    def descendants(self, levels: int):
+        """For every configuration c, all its descendants down to ``levels`` levels, in blocks by
+        depth j (the tile itself first): points ``qx, qy`` (c, s) in its frame, the rank digits
+        inside the subtree as ``key`` (c, s) in [0, 1), and the depth of each column ``depth`` (s,).
+        Within a depth block, columns are in rank order: a descendant's rank is
+        ``key + rank(tile) * 5**-depth``."""
+        if levels not in self.tables:
+            t = self.tiling
+            n = t.count
+            tiles = _Tiles(*(np.full(n, v, dtype=float) for v in (1.0, 0.0, 0.0, 1.0, 0.0, 0.0)),
+                           cfg=np.arange(n), rank=np.zeros(n))
+            qx, qy, key, depth = [], [], [], []
+            for j in range(levels + 1):
+                x, y = tiles.points(self.offsets)
+                x, y, r = (v.reshape(n, -1) for v in (x, y, tiles.rank))
+                order = np.argsort(r, axis=1, kind="stable")
+                qx.append(np.take_along_axis(x, order, 1))
+                qy.append(np.take_along_axis(y, order, 1))
+                key.append(np.take_along_axis(r, order, 1))
+                depth.append(np.full(x.shape[1], j))
+                if j < levels:
+                    tiles = tiles.children(self)
+            self.tables[levels] = tuple(np.ascontiguousarray(np.concatenate(v, axis=-1))
+                                        for v in (qx, qy, key, depth))
+        return self.tables[levels]
+
+
+_LAYOUTS: "weakref.WeakKeyDictionary[Tiling, dict]" = weakref.WeakKeyDictionary()
+
+
+def _layout(tiling: Tiling, placement) -> _Layout:
+    if isinstance(placement, str):
+        # placements optimises its offsets with this module's patches, hence the late import.
+        from .placements import placement_offsets
+
+        offsets = placement_offsets(tiling, placement)
+    else:
+        offsets = np.asarray(placement, dtype=float)
+        if offsets.shape != (tiling.count, 2):
+            raise ValueError(f"offsets must have shape ({tiling.count}, 2), got {offsets.shape}")
+    cache = _LAYOUTS.setdefault(tiling, {})
+    key = offsets.tobytes()
+    if key not in cache:
+        cache[key] = _Layout(tiling, offsets, child_order(tiling, offsets))
+    return cache[key]
+
+
+# ---------------------------------------------------------------------------------------------
+# Drawing a realisation
+
+
+@dataclass
+class _Tiles:
+    """Tiles as arrays: tile i is ``x -> [[a, b], [c, d]] @ x + (e, f)``, configuration, rank."""
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+    e: np.ndarray
+    f: np.ndarray
+    cfg: np.ndarray
+    rank: np.ndarray
+
+    def __len__(self):
+        return len(self.cfg)
+
+    def take(self, index) -> "_Tiles":
+        return _Tiles(*(v[index] for v in (self.a, self.b, self.c, self.d, self.e, self.f,
+                                            self.cfg, self.rank)))
+
+    def points(self, offsets):
+        ox, oy = offsets[self.cfg, 0], offsets[self.cfg, 1]
+        return self.a * ox + self.b * oy + self.e, self.c * ox + self.d * oy + self.f
+
+    def boxes(self, tiling):
+        V = tiling.prototile
+        xs = [self.a * vx + self.b * vy + self.e for vx, vy in V]
+        ys = [self.c * vx + self.d * vy + self.f for vx, vy in V]
+        return (np.minimum(np.minimum(xs[0], xs[1]), xs[2]), np.minimum(np.minimum(ys[0], ys[1]), ys[2]),
+                np.maximum(np.maximum(xs[0], xs[1]), xs[2]), np.maximum(np.maximum(ys[0], ys[1]), ys[2]))
+
+    def children(self, layout) -> "_Tiles":
+        t = layout.tiling
+        L, O = t.lin, t.off
+        a, b, c, d = (v[:, None] for v in (self.a, self.b, self.c, self.d))
+        return _Tiles(
+            (a * L[:, 0, 0] + b * L[:, 1, 0]).ravel(), (a * L[:, 0, 1] + b * L[:, 1, 1]).ravel(),
+            (c * L[:, 0, 0] + d * L[:, 1, 0]).ravel(), (c * L[:, 0, 1] + d * L[:, 1, 1]).ravel(),
+            (a * O[:, 0] + b * O[:, 1] + self.e[:, None]).ravel(),
+            (c * O[:, 0] + d * O[:, 1] + self.f[:, None]).ravel(),
+            t.children[self.cfg].ravel(),
+            ((layout.digits[self.cfg] + self.rank[:, None]) * 0.2).ravel(),
+        )
+
+
+def _inside_prototile(lin, off, pts, margin=1e-12) -> bool:
+    local = np.linalg.solve(lin, (pts - off).T).T
+    x, y = local[:, 0], local[:, 1]
+    return bool((y >= margin).all() and (x <= 2 - margin).all() and (y <= x / 2 - margin).all())
+
+
+def _draw_root(tiling: Tiling, rng: np.random.Generator, area: float, window, min_height: int):
+    """The supertile containing the window, drawn from the hull measure seen from the window centre:
+    returns ``(tiles, height)`` with one tile of ``height`` levels above tiles of ``area``."""
+    x0, y0, x1, y1 = window
+    corners = np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], dtype=float)
+    cfg = int(np.searchsorted(np.cumsum(tiling.frequency), rng.random() * tiling.frequency.sum()))
+    cfg = min(cfg, tiling.count - 1)
+    theta = rng.uniform(0.0, 2.0 * math.pi)
+    a, b = rng.random(2)
+    if a + b > 1:
+        a, b = 1 - a, 1 - b
+    A, B, C = tiling.prototile
+    u = C + a * (A - C) + b * (B - C)
+    rot = np.array([[math.cos(theta), -math.sin(theta)], [math.sin(theta), math.cos(theta)]])
+    proto_area = abs(np.linalg.det(np.array([A - C, B - C]))) / 2.0
+    lin = math.sqrt(area / proto_area) * rot
+    if tiling.chirality[cfg] < 0:
+        lin = lin @ np.diag([1.0, -1.0])
+    off = np.array([(x0 + x1) / 2, (y0 + y1) / 2]) - lin @ u
+    height = 0
+    while height < min_height or not _inside_prototile(lin, off, corners):
+        if height > 200:
+            raise ValueError("could not find a supertile containing the window")
+        p_idx, k_idx, cum = tiling.parents[cfg]
+        j = min(int(np.searchsorted(cum, rng.random())), len(cum) - 1)
+        k = int(k_idx[j])
+        g_inv = np.linalg.inv(tiling.lin[k])
+        lin, off = lin @ g_inv, off - lin @ g_inv @ tiling.off[k]
+        cfg = int(p_idx[j])
+        height += 1
+    tiles = _Tiles(*(np.array([v]) for v in (lin[0, 0], lin[0, 1], lin[1, 0], lin[1, 1], off[0], off[1])),
+                   cfg=np.array([cfg]), rank=np.array([rng.random()]))
+    return tiles, height
+
+
+def _meets(box, window):
+    x0, y0, x1, y1 = window
+    lx, ly, hx, hy = box
+    return (hx >= x0) & (lx <= x1) & (hy >= y0) & (ly <= y1)
+
+
+def _in_window(x, y, window):
+    x0, y0, x1, y1 = window
+    return (x >= x0) & (x < x1) & (y >= y0) & (y < y1)
+
+
+def _descend(layout, tiles, levels, window):
+    """``levels`` subdivisions, keeping only tiles that meet the window."""
+    for _ in range(levels):
+        tiles = tiles.children(layout)
+        tiles = tiles.take(_meets(tiles.boxes(layout.tiling), window))
+    return tiles
+
+
+def _expand(layout, tiles, levels, only_depth=None):
+    """Points of the tiles' descendants (``descendants(levels)``) as (tiles, s) arrays."""
+    qx, qy, key, depth = layout.descendants(levels)
+    cols = slice(None) if only_depth is None else np.flatnonzero(depth == only_depth)
+    qx, qy, key, depth = qx[:, cols], qy[:, cols], key[:, cols], depth[cols]
+    gx, gy = qx[tiles.cfg], qy[tiles.cfg]
+    a, b, c, d, e, f = (v[:, None] for v in (tiles.a, tiles.b, tiles.c, tiles.d, tiles.e, tiles.f))
+    x = a * gx + b * gy + e
+    y = c * gx + d * gy + f
+    rank = key[tiles.cfg] + tiles.rank[:, None] * (0.2 ** depth)
+    return x, y, rank, depth
+
+
+def _uniform(layout: _Layout, n: int, window, rng) -> np.ndarray:
+    """Exactly ``n`` points of a realisation at intensity ``n`` per window area, in progressive order.
+
+    The count of leaf points in the window has mean ``n`` and a spread of about ``0.5 n**(1/4)``
+    (measured), all of it from where the window's border cuts the tiling. The difference is made
+    up at the border, where it belongs: surplus points nearest the border are dropped, or the
+    points just outside it are reflected in; the interior stays an untouched pinwheel patch.
+    Returns None if the realisation has too few points near the window (only for tiny ``n``).
+    """
+    x0, y0, x1, y1 = window
+    tiles, height = _draw_root(layout.tiling, rng, (x1 - x0) * (y1 - y0) / n, window, MIN_HEIGHT)
+    levels = min(EXPAND_LEVELS, height)
+    tiles = _descend(layout, tiles, height - levels, window)
+    tiles = tiles.take(np.argsort(tiles.rank, kind="stable"))
+    x, y, _, _ = _expand(layout, tiles, levels, only_depth=levels)
+    # Leaf rank = (subtree digits + tile rank) / 5**levels: columns first, then tiles by rank.
+    x, y = x.T.ravel(), y.T.ravel()
+    inside = _in_window(x, y, window)
+    surplus = int(inside.sum()) - n
+    if surplus > 0:
+        idx = np.flatnonzero(inside)
+        depth = np.minimum(np.minimum(x[idx] - x0, x1 - x[idx]), np.minimum(y[idx] - y0, y1 - y[idx]))
+        inside[idx[np.argpartition(depth, surplus - 1)[:surplus]]] = False
+    elif surplus < 0:
+        idx = np.flatnonzero(~inside)
+        if len(idx) < -surplus:
+            return None
+        gap = np.maximum(np.maximum(x0 - x[idx], x[idx] - x1), np.maximum(y0 - y[idx], y[idx] - y1))
+        add = idx[np.argpartition(gap, -surplus - 1)[:-surplus]]
+        x[add], y[add] = _reflect(x[add], x0, x1), _reflect(y[add], y0, y1)
+        inside[add] = True
+    keep = np.flatnonzero(inside)
+    return np.column_stack([x[keep], y[keep]])
+
+
+def _reflect(v, lo, hi):
+    """``v`` reflected into ``[lo, hi)`` across the nearer violated edge."""
+    v = np.where(v < lo, 2 * lo - v, v)
+    v = np.where(v >= hi, np.nextafter(2 * hi - v, lo), v)
+    return np.clip(v, lo, np.nextafter(hi, lo))
+
+
+def patch(tiling: Tiling, n: int, *, window=None, seed=None):
+    """The leaf tiles meeting the window in one realisation with ``n`` tiles per window area.
+
+    Returns ``(lin, off, cfg)``: tile k is ``x -> lin[k] @ x + off[k]`` of the prototile, with
+    configuration ``cfg[k]``. Placement optimisation moves offsets over fixed patches like these.
+    """
+    window = _check_window(window)
+    n = _check_n(n)
+    x0, y0, x1, y1 = window
+    rng = np.random.default_rng(seed)
+    tiles, height = _draw_root(tiling, rng, (x1 - x0) * (y1 - y0) / n, window, MIN_HEIGHT)
+    layout = _Layout(tiling, np.zeros((tiling.count, 2)), np.tile(np.arange(5), (tiling.count, 1)))
+    t = _descend(layout, tiles, height, window)
+    lin = np.stack([np.column_stack([t.a, t.b]), np.column_stack([t.c, t.d])], axis=1)
+    return lin, np.column_stack([t.e, t.f]), t.cfg
+
+
+def _adaptive(layout: _Layout, dens, scale: float, window, rng) -> np.ndarray:
+    """Points of intensity ``scale * dens`` in the window (see the module docstring)."""
+    top = dens.maximum(window) * scale
+    if not top > 0:
+        raise ValueError("density is zero everywhere in the window")
+    a0 = 1.0 / top
+    wx0, wy0, wx1, wy1 = window
+    # The coarsest level at which points are considered is fixed by the expected count, not by the
+    # random height of the root, so the level structure is the same in every realisation.
+    coarsest = max(1, math.ceil(math.log(max(top * (wx1 - wx0) * (wy1 - wy0), 1.0), 5)) + 1)
+    tiles, height = _draw_root(layout.tiling, rng, a0, window, max(MIN_HEIGHT, coarsest))
+    levels = min(EXPAND_ADAPTIVE, height)
+    out_x, out_y = [], []
+
+    def keep(x, y, rank, h):
+        inside = _in_window(x, y, window)
+        v = dens.values(x, y) * (scale * a0) * 5.0**h
+        consider = inside & (v <= 1.0) & ((v > 0.2) | (h == coarsest)) & (h <= coarsest)
+        sel = consider & (rank < v)
+        out_x.append(x[sel])
+        out_y.append(y[sel])
+
+    for h in range(height, levels, -1):
+        if h <= coarsest:
+            x, y = tiles.points(layout.offsets)
+            keep(x, y, tiles.rank, h)
+        box = tiles.boxes(layout.tiling)
+        need = _meets(box, window)
+        if h <= coarsest:
+            need &= _bound(dens, box, need) * (scale * a0 * 5.0**h) > 1.0
+        tiles = tiles.take(need).children(layout)
+    box = tiles.boxes(layout.tiling)
+    need = _meets(box, window)
+    deep = need & ((levels > coarsest) | (_bound(dens, box, need) * (scale * a0 * 5.0**levels) > 1.0))
+    shallow = tiles.take(need & ~deep)
+    x, y = shallow.points(layout.offsets)
+    keep(x, y, shallow.rank, levels)
+    x, y, rank, depth = _expand(layout, tiles.take(deep), levels)
+    keep(x, y, rank, levels - depth[None, :])
+    return np.column_stack([np.concatenate([v.ravel() for v in out_x]),
+                            np.concatenate([v.ravel() for v in out_y])])
+
+
+def _bound(dens, box, need):
+    lx, ly, hx, hy = box
+    out = np.zeros(len(lx))
+    if need.any():
+        out[need] = dens.upper_bound(np.clip(lx[need], 0, 1), np.clip(ly[need], 0, 1),
+                                     np.clip(hx[need], 0, 1), np.clip(hy[need], 0, 1))
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Public API
+
+
+def _check_window(window):
+    if window is None:
+        return (0.0, 0.0, 1.0, 1.0)
+    try:
+        x0, y0, x1, y1 = (float(v) for v in window)
+    except (TypeError, ValueError):
+        raise ValueError("window must be four numbers X0 Y0 X1 Y1") from None
+    if not (0 <= x0 < x1 <= 1 and 0 <= y0 < y1 <= 1):
+        raise ValueError(f"window {window!r} is not a non-empty rectangle inside the unit square")
+    return (x0, y0, x1, y1)
+
+
+def _check_n(n) -> int:
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)):
+        if isinstance(n, float) and n.is_integer():
+            n = int(n)
+        else:
+            raise ValueError(f"number of points must be an integer, got {n!r}")
+    if n < 1:
+        raise ValueError(f"number of points must be at least 1, got {n}")
+    if n > MAX_POINTS:
+        raise ValueError(f"number of points {n} exceeds the limit of {MAX_POINTS}")
+    return int(n)
+
+
+def _check_placement(placement):
+    if isinstance(placement, str) and placement not in PLACEMENTS:
+        raise ValueError(f"unknown placement {placement!r}; choose one of {', '.join(PLACEMENTS)}")
+    return placement
+
+
+def sample(n, *, density=None, window=None, placement="optimized", seed=None, table=None,
+           invert=False) -> np.ndarray:
+    """Pinwheel sample points: exactly ``n`` for uniform sampling, ``n`` in expectation with a density.
+
+    Parameters
+    ----------
+    n : int, 1 <= n <= 10**8
+    density : None, callable ``f((m, 2)) -> (m,)``, 2-D array (row 0 on top), or image path
+    window : (x0, y0, x1, y1) inside the unit square; default the unit square
+    placement : "optimized", "centroid", "fixed-point", "vertex", or an array of offsets (count, 2)
+    seed : anything ``numpy.random.default_rng`` takes
+    table : a parsed table dict, a path, or None for ``tables/configurations.json``
+    invert : darker is denser (images and arrays)
+
+    Returns
+    -------
+    (m, 2) float array. Uniform points come in progressive order (every prefix is evenly spread).
+
+    Raises
+    ------
+    ValueError : bad n, window, placement, density or table (one-line message).
+
+    >>> sample(5, seed=0, table=chirality_table(), placement="vertex").shape
+    (5, 2)
+    """
+    n = _check_n(n)
+    window = _check_window(window)
+    _check_placement(placement)
+    dens = _density.as_density(density, invert_values=invert)
+    tiling = _as_tiling(table)
+    layout = _layout(tiling, placement)
+    rng = np.random.default_rng(seed)
+    if dens is None:
+        return _uniform_exact(layout, n, window, rng)
+    total = dens.integral(window)
+    if not total > 0:
+        raise ValueError("density is zero everywhere in the window")
+    return _adaptive(layout, dens, n / total, window, rng)
+
+
+def sample_intensity(points: np.ndarray, n, *, density=None, window=None, invert=False) -> np.ndarray:
+    """The intensity ``I(x)`` the sampler used at ``points`` (``n`` per window for uniform), so that
+    ``np.sum(g(x) / sample_intensity(x, n, ...))`` is an unbiased estimate of the integral of g."""
+    window = _check_window(window)
+    dens = _density.as_density(density, invert_values=invert)
+    if dens is None:
+        x0, y0, x1, y1 = window
+        return np.full(len(points), n / ((x1 - x0) * (y1 - y0)))
+    points = np.asarray(points, dtype=float)
+    return dens.values(points[:, 0], points[:, 1]) * (n / dens.integral(window))
+
+
+def _as_tiling(table) -> Tiling:
+    if isinstance(table, Tiling):
+        return table
+    if isinstance(table, dict):
+        return tiling_from_table(table)
+    return load_tiling(table)
+
+
+def _uniform_exact(layout, n, window, rng) -> np.ndarray:
+    for _ in range(100):
+        pts = _uniform(layout, n, window, rng)
+        if pts is not None:
+            return pts
+    raise ValueError(f"could not place {n} points in the window")
+
+
+class PinwheelEngine(qmc.QMCEngine):
+    """A ``scipy.stats.qmc`` engine (d = 2) drawing a pinwheel realisation in progressive order.
+
+    The realisation holds ``capacity`` points; ``random(n)`` returns its next ``n`` points, so every
+    prefix is evenly spread. ``reset()`` returns to the start of the same realisation.
+
+    >>> eng = PinwheelEngine(seed=3, capacity=1000, table=chirality_table(), placement="centroid")
+    >>> eng.random(10).shape
+    (10, 2)
+    """
+
+    def __init__(self, d: int = 2, *, placement="optimized", capacity: int = 2**16, seed=None,
+                 table=None, rng=None):
+        if d != 2:
+            raise ValueError(f"PinwheelEngine samples the unit square: d must be 2, got {d}")
+        super().__init__(d=2, rng=seed if rng is None else rng)
+        self.capacity = _check_n(capacity)
+        _check_placement(placement)
+        self._layout = _layout(_as_tiling(table), placement)
+        self._points = _uniform_exact(self._layout, self.capacity, (0.0, 0.0, 1.0, 1.0), self.rng)
+
+    def _random(self, n=1, *, workers=1):
+        n = int(n)
+        if self.num_generated + n > self.capacity:
+            raise ValueError(
+                f"engine capacity {self.capacity} exceeded; construct it with a larger capacity"
+            )
+        return self._points[self.num_generated : self.num_generated + n].copy()
+
+    def reset(self):
+        super().reset()
+        return self
+
+
+def write_points(points: np.ndarray, path) -> None:
+    """Write points by extension: ``.txt`` (one ``x y`` per line), ``.csv`` (``x,y``) or ``.npy``.
+    The file appears whole or not at all (temp file, then ``os.replace``)."""
+    path = os.fspath(path)
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in (".txt", ".csv", ".npy"):
+        raise ValueError(f"output {path!r} must end in .txt, .csv or .npy")
+    directory = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(directory):
+        raise ValueError(f"output directory {directory!r} does not exist")
+    tmp = os.path.join(directory, f".{os.path.basename(path)}.{os.getpid()}.tmp")
+    try:
+        with open(tmp, "wb") as fh:
+            if ext == ".npy":
+                np.save(fh, points)
+            else:
+                np.savetxt(fh, points, fmt="%.17g", delimiter="," if ext == ".csv" else " ")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
+def sample_command(n, *, seed=None, density=None, window=None, placement="optimized", output=None,
+                   invert=False, table=None) -> dict:
+    """What ``pinsym sample`` does: sample, write ``output`` (if given), and summarise.
+
+    Returns ``{"points": m, "seconds": t, "rate": m/t, "output": path or None, "placement": ...,
+    "message": "Generated m samples in t s"}``. Raises ``ValueError`` before writing anything.
+    """
+    if output is not None and os.path.splitext(os.fspath(output))[1].lower() not in (".txt", ".csv", ".npy"):
+        raise ValueError(f"output {output!r} must end in .txt, .csv or .npy")
+    start = time.perf_counter()
+    pts = sample(n, density=density, window=window, placement=placement, seed=seed, table=table,
+                 invert=invert)
+    seconds = time.perf_counter() - start
+    if output is not None:
+        write_points(pts, output)
+    return {
+        "points": int(len(pts)),
+        "seconds": seconds,
+        "rate": len(pts) / seconds if seconds > 0 else float("inf"),
+        "output": None if output is None else os.fspath(output),
+        "placement": placement,
+        "message": f"Generated {len(pts)} samples in {seconds:.3f} s",
+    }
