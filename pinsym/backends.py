@@ -25,7 +25,7 @@ import numpy as np
 from . import field
 from .tiles import CHILDREN
 
-__all__ = ["ExactBackend", "SympyBackend", "FloatBackend", "get_backend", "BACKENDS"]
+__all__ = ["ExactBackend", "SympyBackend", "FloatBackend", "PrecisionError", "get_backend", "BACKENDS"]
 
 _INT64_SAFE = 2**62
 # Child corner = 5A + a*(B - A) + b*(C - A)/2, all over 5: integer weights (a, b) = (5u, 10v).
@@ -186,6 +186,10 @@ class SympyBackend:
         return np.vectorize(field.to_float, otypes=[np.float64])(corners) / den
 
 
+class PrecisionError(ArithmeticError):
+    """A float backend cannot key the patch at its tolerance: it refuses rather than guess."""
+
+
 class FloatBackend:
     """float64 coordinates; points and rays are keyed by rounding at ``tolerance``."""
 
@@ -214,10 +218,18 @@ class FloatBackend:
         return arrays
 
     def cross_sign(self, ax, ay, bx, by) -> np.ndarray:
-        return np.sign(ax * by - ay * bx).astype(np.int64)
+        """Sign of ax*by - ay*bx, zero where (bx, by) lies within ``tolerance`` of the line along
+        (ax, ay): the predicates ask whether a point is on an edge, and a float point on an edge is
+        off it by rounding."""
+        cross = ax * by - ay * bx
+        return np.where(np.abs(cross) <= self.tolerance * np.hypot(ax, ay), 0, np.sign(cross)).astype(np.int64)
 
     def point_ids(self, points: np.ndarray) -> np.ndarray:
-        return _unique_ids(np.round(points / self.tolerance).astype(np.int64))
+        scaled = np.round(points / self.tolerance)
+        if scaled.size and not np.abs(scaled).max() < _INT64_SAFE // 2:  # also catches inf and nan
+            raise PrecisionError(f"float keys overflow: coordinates up to {np.abs(points).max():.3g} "
+                                 f"cannot be keyed at tolerance {self.tolerance:g}")
+        return _unique_ids(scaled.astype(np.int64))
 
     def ray_ids(self, vectors: np.ndarray) -> np.ndarray:
         angle = np.arctan2(vectors[:, 1], vectors[:, 0])
