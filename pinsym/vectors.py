@@ -3,7 +3,7 @@
 >>> from pinsym.tables import load_table
 >>> vectors = build_vectors(load_table("tables"), table_sha256="0" * 64)
 >>> vectors["subdivision"][0]["steps"][0]
-{'id': 0, 'A': ['2', '0'], 'B': ['2', '1'], 'C': ['0', '0']}
+{'id': 3, 'A': ['2', '0'], 'B': ['2', '1'], 'C': ['0', '0']}
 
 ``tables/vectors.json`` is computed here from the table's ``child_maps`` and ``children`` only
 (exact ``Fraction`` arithmetic), and :func:`check_vectors` checks it against code that never reads

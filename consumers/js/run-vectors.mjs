@@ -1,0 +1,98 @@
+// run-vectors.mjs: check every conformance vector of tables/vectors.json against this consumer.
+//
+//   node consumers/js/run-vectors.mjs tables/vectors.json [configurations.json]
+//
+// The table defaults to the file the vectors name (table.file), beside vectors.json. Prints one
+// line per failure, then `N passed, M failed` alone on the last line; exits 0 only when none failed.
+
+import { createHash } from "node:crypto";
+import { readFileSync } from "node:fs";
+import { dirname, join } from "node:path";
+
+import { TableError, add, child, corners, cornerValues, format, loadTable, start, ZERO } from "./pinsym-table.mjs";
+
+const [vectorsPath, tableArg] = process.argv.slice(2);
+if (!vectorsPath) {
+  process.stderr.write("usage: node run-vectors.mjs VECTORS.json [TABLE.json]\n");
+  process.exit(2);
+}
+
+let passed = 0;
+let failed = 0;
+const check = (ok, what) => {
+  if (ok) passed += 1;
+  else { failed += 1; process.stdout.write(`FAIL ${what}\n`); }
+};
+const same = (a, b) => JSON.stringify(a) === JSON.stringify(b);
+const finish = () => {
+  process.stdout.write(`${passed} passed, ${failed} failed\n`);
+  process.exit(failed === 0 && passed > 0 ? 0 : 1);
+};
+
+let vectors;
+try {
+  vectors = JSON.parse(readFileSync(vectorsPath, "utf-8"));
+} catch (error) {
+  check(false, `cannot read ${vectorsPath}: ${error.message.split("\n")[0]}`);
+  finish();
+}
+check(vectors.schema === "pinsym.vectors/1", `vectors schema is ${JSON.stringify(vectors.schema)}`);
+const tablePath = tableArg ?? join(dirname(vectorsPath), vectors.table?.file ?? "configurations.json");
+
+let table;
+try {
+  table = loadTable(tablePath);
+  check(true, "table");
+} catch (error) {
+  if (!(error instanceof TableError)) throw error;
+  check(false, `table ${tablePath}: ${error.message}`);
+  finish();
+}
+const digest = createHash("sha256").update(readFileSync(tablePath)).digest("hex");
+check(digest === vectors.table.sha256, `the vectors are for table sha256 ${vectors.table.sha256}, not ${digest}`);
+check(table.count === vectors.table.count && table.schema === vectors.table.schema, "table count or schema differ from the vectors'");
+
+// Subdivision: ids and exact corners along each path, and the ids from the mirror start.
+vectors.subdivision.forEach((v, n) => {
+  let tile = start(table, v.start);
+  let mirror = start(table, table.configurations[v.start].mirror);
+  const got = [{ id: tile.id, ...corners(table, tile) }];
+  const mirrorIds = [mirror.id];
+  for (const k of v.path) {
+    tile = child(table, tile, k);
+    mirror = child(table, mirror, k);
+    got.push({ id: tile.id, ...corners(table, tile) });
+    mirrorIds.push(mirror.id);
+  }
+  const at = got.findIndex((step, j) => !same(step, v.steps[j]));
+  check(at < 0 && got.length === v.steps.length,
+    `subdivision ${n} (start ${v.start}, path [${v.path}]) step ${at}: got ${JSON.stringify(got[at])}, expected ${JSON.stringify(v.steps[at])}`);
+  check(same(mirrorIds, v.mirror_ids), `subdivision ${n}: mirror ids ${mirrorIds}, expected ${v.mirror_ids}`);
+});
+
+// Subtrees: every descendant at a depth, counted by configuration, corners summed exactly.
+vectors.subtrees.forEach((v, n) => {
+  let level = [start(table, v.start)];
+  for (let d = 0; d < v.depth; d++) level = level.flatMap((t) => [0, 1, 2, 3, 4].map((k) => child(table, t, k)));
+  const counts = new Array(table.count).fill(0);
+  const sum = { A: [ZERO, ZERO], B: [ZERO, ZERO], C: [ZERO, ZERO] };
+  for (const t of level) {
+    counts[t.id] += 1;
+    const c = cornerValues(table, t);
+    for (const p of "ABC") sum[p] = [add(sum[p][0], c[p][0]), add(sum[p][1], c[p][1])];
+  }
+  const cornerSum = Object.fromEntries(Object.entries(sum).map(([p, xy]) => [p, xy.map(format)]));
+  check(level.length === v.tiles && same(counts, v.counts) && same(cornerSum, v.corner_sum),
+    `subtree ${n} (start ${v.start}, depth ${v.depth}): counts or corner sums differ`);
+});
+
+// Mirrors: the mirror's children are the mirrors of the children.
+const rows = table.configurations;
+vectors.mirrors.forEach((v) => {
+  const row = rows[v.id];
+  const mirrors = row.children.map((c) => rows[c].mirror);
+  check(row.mirror === v.mirror && rows[row.mirror].mirror === v.id && same(mirrors, v.children_mirrors)
+    && same(rows[row.mirror].children, v.children_mirrors), `mirrors: configuration ${v.id}`);
+});
+
+finish();
