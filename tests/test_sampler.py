@@ -1,0 +1,247 @@
+"""Claims about the sampler, checked on the chirality-only table (fast) and, where it exists, on the
+real configuration table."""
+
+import os
+
+import numpy as np
+import pytest
+from scipy.special import erf
+from scipy.stats import qmc
+
+from pinsym import sampler
+from pinsym.sampler import PinwheelEngine, chirality_table, sample, sample_command, tiling_from_table
+
+REAL_TABLE = sampler.DEFAULT_TABLE
+HAS_REAL = os.path.isfile(REAL_TABLE)
+
+
+@pytest.fixture(scope="module")
+def chir():
+    return tiling_from_table(chirality_table())
+
+
+FIXED = ["centroid", "fixed-point", "vertex"]
+
+
+def gaussian_integral(sigma=0.15):
+    one = sigma * np.sqrt(2 * np.pi) * erf(0.5 / (sigma * np.sqrt(2)))
+    return one**2
+
+
+class TestCounts:
+    @pytest.mark.parametrize("n", [1, 2, 3, 10, 97, 1000, 4096, 12345])
+    def test_uniform_gives_exactly_n_points_in_the_square(self, chir, n):
+        pts = sample(n, seed=n, table=chir, placement="centroid")
+        assert pts.shape == (n, 2)
+        assert ((pts >= 0) & (pts < 1)).all()
+
+    def test_window_gives_exactly_n_points_inside_it(self, chir):
+        w = (0.1, 0.25, 0.4, 0.9)
+        pts = sample(777, seed=5, window=w, table=chir, placement="fixed-point")
+        assert pts.shape == (777, 2)
+        assert ((pts[:, 0] >= w[0]) & (pts[:, 0] < w[2]) & (pts[:, 1] >= w[1]) & (pts[:, 1] < w[3])).all()
+
+    def test_same_seed_same_points_other_seed_other_points(self, chir):
+        a = sample(500, seed=11, table=chir, placement="centroid")
+        b = sample(500, seed=11, table=chir, placement="centroid")
+        c = sample(500, seed=12, table=chir, placement="centroid")
+        assert np.array_equal(a, b)
+        assert not np.array_equal(a, c)
+
+    def test_generator_seed_is_accepted(self, chir):
+        a = sample(50, seed=np.random.default_rng(3), table=chir, placement="centroid")
+        b = sample(50, seed=np.random.default_rng(3), table=chir, placement="centroid")
+        assert np.array_equal(a, b)
+
+    def test_no_duplicate_points_for_interior_placements(self, chir):
+        for placement in ("centroid", "fixed-point"):
+            pts = sample(4096, seed=1, table=chir, placement=placement)
+            assert len(np.unique(pts.round(12), axis=0)) == 4096
+
+
+class TestProgressive:
+    def test_every_prefix_is_evenly_spread(self, chir):
+        """Counts of any prefix in a 4 x 4 grid of cells stay close to the prefix's share."""
+        pts = sample(8192, seed=2, table=chir, placement="centroid")
+        for m in (64, 300, 1000, 4096):
+            cells = np.floor(pts[:m] * 4).astype(int)
+            counts = np.bincount(cells[:, 0] * 4 + cells[:, 1], minlength=16)
+            # uniform random would stray by about sqrt(m/16); require far less spread than that
+            assert np.abs(counts - m / 16).max() < max(3, 0.5 * np.sqrt(m / 16)), (m, counts)
+
+    def test_n_between_levels_leaves_no_seam(self, chir):
+        """The nearest-neighbour distance is as even for n between powers of 5 as at them."""
+        from scipy.spatial import cKDTree
+
+        spread = []
+        for n in (3125, 5000, 7000, 15625):
+            pts = sample(n, seed=4, table=chir, placement="centroid")
+            d = cKDTree(pts).query(pts, k=2)[0][:, 1] * np.sqrt(n)
+            spread.append(d.std() / d.mean())
+        assert max(spread) < 1.3 * min(spread)
+
+
+class TestUnbiased:
+    """Each seed draws a rigid motion and a starting configuration: estimates average to the truth."""
+
+    @staticmethod
+    def _check(estimates, truth):
+        est = np.asarray(estimates)
+        se = est.std(ddof=1) / np.sqrt(len(est))
+        assert abs(est.mean() - truth) < 4 * se + 1e-12, (est.mean(), truth, se)
+
+    @pytest.mark.parametrize("placement", FIXED)
+    def test_uniform_estimates_of_known_integrals_are_unbiased(self, chir, placement):
+        disc = lambda p: ((p - [0.4, 0.55]) ** 2).sum(1) < 0.3**2  # noqa: E731
+        cubic = lambda p: p[:, 0] ** 3 * p[:, 1]  # noqa: E731
+        runs = [sample(256, seed=s, table=chir, placement=placement) for s in range(300)]
+        self._check([disc(p).mean() for p in runs], np.pi * 0.09)
+        self._check([cubic(p).mean() for p in runs], 0.125)
+
+    def test_density_estimates_are_unbiased_importance_sampling(self, chir):
+        img = np.add.outer(np.linspace(1, 3, 32), np.linspace(0, 1, 32)) ** 2
+        g = lambda p: np.cos(3 * p[:, 0]) + p[:, 1]  # noqa: E731
+        truth = np.sin(3) / 3 + 0.5
+        est, counts = [], []
+        for s in range(200):
+            p = sample(300, density=img, seed=s, table=chir, placement="centroid")
+            w = sampler.sample_intensity(p, 300, density=img)
+            est.append(np.sum(g(p) / w))
+            counts.append(len(p))
+        self._check(est, truth)
+        self._check(counts, 300)
+
+    def test_density_count_is_n_in_expectation_with_a_callable(self, chir):
+        f = lambda p: np.exp(-((p - 0.5) ** 2).sum(1) / 0.05)  # noqa: E731
+        counts = [len(sample(400, density=f, seed=s, table=chir, placement="centroid")) for s in range(100)]
+        self._check(counts, 400)
+
+
+class TestDensityShape:
+    def test_dense_half_gets_its_share(self, chir):
+        img = np.ones((8, 8))
+        img[:, 4:] = 3.0  # right half three times denser
+        pts = sample(20000, density=img, seed=1, table=chir, placement="centroid")
+        right = (pts[:, 0] >= 0.5).mean()
+        assert abs(right - 0.75) < 0.01
+
+    def test_zero_density_region_gets_no_points(self, chir):
+        img = np.ones((4, 4))
+        img[:2, :] = 0.0  # top half empty (row 0 is the top)
+        pts = sample(5000, density=img, seed=2, table=chir, placement="centroid")
+        assert (pts[:, 1] < 0.5).all()
+
+    def test_invert_swaps_dark_and_bright(self, chir):
+        img = np.zeros((4, 4))
+        img[:, :2] = 1.0
+        pts = sample(3000, density=img + 0.0, invert=True, seed=3, table=chir, placement="centroid")
+        assert (pts[:, 0] >= 0.5).all()
+
+
+class TestBadInput:
+    @pytest.mark.parametrize("n", [0, -5, 10**8 + 1, 2.5, "ten", True])
+    def test_bad_n_is_a_one_line_value_error(self, chir, n):
+        with pytest.raises(ValueError) as e:
+            sample(n, table=chir, placement="centroid")
+        assert "\n" not in str(e.value)
+
+    @pytest.mark.parametrize("window", [(0, 0, 1.5, 1), (-0.1, 0, 1, 1), (0.5, 0.5, 0.5, 0.9), (0.6, 0, 0.2, 1), (1, 2)])
+    def test_window_outside_the_square_is_a_value_error(self, chir, window):
+        with pytest.raises(ValueError, match="window"):
+            sample(10, window=window, table=chir, placement="centroid")
+
+    def test_unknown_placement_is_a_value_error(self, chir):
+        with pytest.raises(ValueError, match="unknown placement"):
+            sample(10, table=chir, placement="random")
+
+    def test_bad_density_leaves_no_partial_file(self, chir, tmp_path):
+        out = tmp_path / "p.txt"
+        with pytest.raises(ValueError):
+            sample_command(10, density=np.full((4, 4), np.nan), output=out, table=chir, placement="centroid")
+        assert not out.exists()
+        assert list(tmp_path.iterdir()) == []
+
+
+class TestEngine:
+    def test_engine_is_a_scipy_qmc_engine_returning_successive_points(self, chir):
+        eng = PinwheelEngine(seed=7, capacity=2000, table=chir, placement="centroid")
+        assert isinstance(eng, qmc.QMCEngine)
+        a = eng.random(100)
+        b = eng.random(100)
+        eng.reset()
+        c = eng.random(200)
+        assert np.array_equal(np.vstack([a, b]), c)
+        assert ((c >= 0) & (c < 1)).all()
+
+    def test_engine_works_with_scipy_discrepancy(self, chir):
+        eng = PinwheelEngine(seed=1, capacity=1024, table=chir, placement="centroid")
+        pts = eng.random(1024)
+        assert qmc.discrepancy(pts) < qmc.discrepancy(np.random.default_rng(1).random((1024, 2)))
+
+    def test_engine_refuses_past_capacity(self, chir):
+        eng = PinwheelEngine(seed=1, capacity=10, table=chir, placement="centroid")
+        eng.random(10)
+        with pytest.raises(ValueError, match="capacity"):
+            eng.random(1)
+
+
+class TestCommandAndFiles:
+    @pytest.mark.parametrize("ext", [".txt", ".csv", ".npy"])
+    def test_sample_command_writes_points_by_extension(self, chir, tmp_path, ext):
+        out = tmp_path / f"pts{ext}"
+        summary = sample_command(100, seed=1, output=out, table=chir, placement="centroid")
+        assert summary["points"] == 100 and summary["message"].startswith("Generated 100 samples in")
+        pts = np.load(out) if ext == ".npy" else np.loadtxt(out, delimiter="," if ext == ".csv" else None)
+        assert np.array_equal(pts, sample(100, seed=1, table=chir, placement="centroid"))
+
+    def test_unknown_extension_is_refused_before_sampling(self, chir, tmp_path):
+        with pytest.raises(ValueError, match="must end in"):
+            sample_command(10, output=tmp_path / "p.bin", table=chir, placement="centroid")
+
+
+class TestTable:
+    def test_sampler_does_not_import_the_geometry_modules(self):
+        """The sampler side reads the table only: no import of tiles, patches or reader."""
+        import ast
+
+        root = os.path.dirname(sampler.__file__)
+        for name in ("sampler", "placements", "density", "spectrum", "integration", "plots"):
+            path = os.path.join(root, f"{name}.py")
+            if not os.path.exists(path):
+                continue
+            tree = ast.parse(open(path, encoding="utf-8").read())
+            imported = set()
+            for node in ast.walk(tree):
+                if isinstance(node, ast.ImportFrom):
+                    imported.add((node.module or "").split(".")[-1])
+                    imported.update(a.name for a in node.names)
+                elif isinstance(node, ast.Import):
+                    imported.update(a.name.split(".")[-1] for a in node.names)
+            assert not imported & {"tiles", "patches", "reader"}, (name, imported)
+
+    def test_inconsistent_frequencies_are_refused(self):
+        t = chirality_table()
+        t["configurations"][0]["frequency"] = "2/3"
+        t["configurations"][1]["frequency"] = "1/3"
+        with pytest.raises(ValueError, match="Perron"):
+            tiling_from_table(t)
+
+    def test_wrong_child_chirality_is_refused(self):
+        t = chirality_table()
+        t["configurations"][0]["children"] = [0, 1, 0, 0, 1]
+        with pytest.raises(ValueError, match="chirality"):
+            tiling_from_table(t)
+
+    def test_leaf_tiles_have_their_configuration_chirality(self, chir):
+        lin, _, cfg = sampler.patch(chir, 2000, seed=1)
+        assert (np.sign(np.linalg.det(lin)) == chir.chirality[cfg]).all()
+
+    @pytest.mark.skipif(not HAS_REAL, reason="tables/configurations.json not generated yet")
+    def test_real_table_samples_exactly_n_and_integrates_a_gaussian_well(self):
+        truth = gaussian_integral()
+        errs = []
+        for s in range(8):
+            p = sample(4096, seed=s, placement="centroid")
+            assert p.shape == (4096, 2)
+            errs.append(np.exp(-((p - 0.5) ** 2).sum(1) / (2 * 0.15**2)).mean() - truth)
+        assert np.sqrt(np.mean(np.square(errs))) < 1e-4
