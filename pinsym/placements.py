@@ -48,7 +48,7 @@ FIXED_POINT_CHILD = 2  # c3: its fixed point (3/2, 1/2) is inside the prototile
 VERTEX = "A"
 DEFAULT_PLACEMENTS = os.path.join(os.path.dirname(DEFAULT_TABLE), "placements.json")
 OPTIMIZE_DEFAULTS = {"points": 16384, "patches": 4, "iterations": 40, "queries_per_point": 16,
-                     "margin": 0.06, "seed": 20240611, "start": "centroid"}
+                     "margin": 0.06, "seed": 20240611, "start": "centroid", "tie": 0.8, "step": 1.0}
 
 
 def _fixed_point(matrix, offset):
@@ -113,7 +113,7 @@ def _clip_to_prototile(tiling: Tiling, pts: np.ndarray, margin: float = 1e-3) ->
 
 
 def optimize_offsets(tiling: Tiling, *, points=16384, patches=4, iterations=40, queries_per_point=16,
-                     margin=0.06, seed=20240611, start="centroid", tie=1.0, step=1.0,
+                     margin=0.06, seed=20240611, start="centroid", tie=0.8, step=1.0,
                      history=None) -> np.ndarray:
     """Lloyd relaxation with offsets tied per configuration (see the module docstring).
 
