@@ -1,0 +1,139 @@
+"""Conformance vectors: generated from the table alone, byte-identical, and true of pinsym's geometry."""
+
+import copy
+import hashlib
+import json
+import shutil
+import subprocess
+from fractions import Fraction
+from pathlib import Path
+
+import pytest
+
+from pinsym.cli import main
+from pinsym.tables import load_table
+from pinsym.vectors import (
+    MAX_LENGTH,
+    VECTORS_SCHEMA,
+    build_vectors,
+    check_vectors,
+    vector_paths,
+    vectors_json,
+    write_vectors,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+TABLES = ROOT / "tables"
+TABLE_FILES = ("configurations.json", "configurations.csv", "schema.json")
+
+
+@pytest.fixture(scope="module")
+def committed():
+    return json.loads((TABLES / "vectors.json").read_text())
+
+
+@pytest.fixture()
+def table_dir(tmp_path):
+    for name in TABLE_FILES:
+        shutil.copy(TABLES / name, tmp_path / name)
+    return tmp_path
+
+
+def test_committed_vectors_are_what_the_code_generates():
+    data = (TABLES / "configurations.json").read_bytes()
+    expected = vectors_json(build_vectors(load_table(TABLES), hashlib.sha256(data).hexdigest()))
+    assert (TABLES / "vectors.json").read_text() == expected, "run `pinsym vectors`"
+
+
+def test_regeneration_is_byte_identical_and_sums_cover_the_vectors(table_dir, tmp_path_factory):
+    write_vectors(table_dir)
+    first = {p.name: p.read_bytes() for p in table_dir.iterdir()}
+    write_vectors(table_dir)
+    assert {p.name: p.read_bytes() for p in table_dir.iterdir()} == first
+    assert first["vectors.json"] == (TABLES / "vectors.json").read_bytes()
+    assert [line.split("  ")[1] for line in first["SHA256SUMS"].decode().splitlines()] == sorted(
+        [*TABLE_FILES, "vectors.json"])
+    result = subprocess.run(["sha256sum", "-c", "SHA256SUMS"], cwd=table_dir, capture_output=True)
+    assert result.returncode == 0, result.stdout
+
+
+def test_committed_sums_cover_the_committed_vectors():
+    result = subprocess.run(["sha256sum", "-c", "SHA256SUMS"], cwd=TABLES, capture_output=True, text=True)
+    assert result.returncode == 0, result.stdout
+    assert "vectors.json: OK" in result.stdout
+
+
+def test_every_vector_agrees_with_the_geometry_and_the_rules(committed):
+    assert check_vectors(committed) == []
+
+
+@pytest.mark.parametrize("damage", ["corner", "id", "mirror id", "count", "corner sum", "mirror"])
+def test_a_wrong_vector_is_caught_by_the_geometry(committed, damage):
+    bad = copy.deepcopy(committed)
+    if damage == "corner":
+        bad["subdivision"][-1]["steps"][-1]["B"][1] = "1/7"
+    elif damage == "id":
+        bad["subdivision"][-1]["steps"][-1]["id"] ^= 2
+    elif damage == "mirror id":
+        bad["subdivision"][-1]["mirror_ids"][-1] ^= 1
+    elif damage == "count":
+        bad["subtrees"][0]["counts"][0] += 1
+    elif damage == "corner sum":
+        bad["subtrees"][0]["corner_sum"]["C"][0] = "0"
+    else:
+        bad["mirrors"][3]["children_mirrors"].reverse()
+    assert len(check_vectors(bad)) == 1
+
+
+def test_paths_are_fixed_and_cover_every_length_and_slot(committed):
+    paths = vector_paths(108)
+    assert paths == vector_paths(108)
+    assert {len(p) for _, p in paths} == set(range(MAX_LENGTH + 1))
+    assert {k for _, p in paths for k in p} == set(range(5))
+    assert [(v["start"], tuple(v["path"])) for v in committed["subdivision"]] == paths
+    assert len(committed["subdivision"]) == 40
+
+
+def test_vectors_hold_exact_strings_only(committed):
+    def walk(x):
+        if isinstance(x, dict):
+            return all(walk(v) for v in x.values())
+        if isinstance(x, list):
+            return all(walk(v) for v in x)
+        return not isinstance(x, float)
+
+    assert committed["schema"] == VECTORS_SCHEMA
+    assert walk(committed)
+    assert committed["samples"]["vectors"] == []
+
+
+def test_every_step_has_the_chirality_its_corners_say(committed):
+    """The tile's orientation in the start frame times the start's chirality is its own chirality."""
+    table = load_table(TABLES)
+    rows = table["configurations"]
+    for vector in committed["subdivision"]:
+        for step in vector["steps"]:
+            (ax, ay), (bx, by), (cx, cy) = (map(Fraction, step[k]) for k in "ABC")
+            turn = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+            same = rows[step["id"]]["chirality"] == rows[vector["start"]]["chirality"]
+            assert (turn > 0) == same
+
+
+def test_cli_vectors_writes_and_reports(table_dir, capsys):
+    assert main(["vectors", "--tables", str(table_dir)]) == 0
+    out = capsys.readouterr().out.strip()
+    assert out.startswith(f"wrote {table_dir / 'vectors.json'}: 40 paths") and "\n" not in out
+    assert (table_dir / "vectors.json").read_bytes() == (TABLES / "vectors.json").read_bytes()
+
+
+def test_cli_vectors_refuses_a_bad_table_directory(tmp_path, capsys):
+    assert main(["vectors", "--tables", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("pinsym: error: cannot read") and err.count("\n") == 1
+    assert not (tmp_path / "vectors.json").exists()
+
+
+def test_cli_check_table_accepts_the_committed_table(capsys):
+    assert main(["check-table", str(TABLES / "configurations.json")]) == 0
+    out = capsys.readouterr().out
+    assert out.count("\n") == 1 and ": OK: pinsym.configurations/1, 108 configurations" in out
