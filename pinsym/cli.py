@@ -149,6 +149,33 @@ def _cmd_vectors(args) -> int:
     return 0
 
 
+def _count(text: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"the number of points must be a whole number, got {text!r}") from None
+
+
+def _cmd_sample(args) -> int:
+    from .sampler import sample_command
+
+    window = None if args.window is None else tuple(float(v) for v in args.window)
+    summary = sample_command(args.n, seed=args.seed, density=args.density, window=window,
+                             placement=args.placement, output=args.output, invert=args.invert)
+    print(summary["message"] + (f" ({summary['rate'] / 1e6:.1f} M points/s)" if summary["seconds"] > 0 else "")
+          + (f", wrote {summary['output']}" if summary["output"] else ""))
+    return 0
+
+
+def _cmd_placements(args) -> int:
+    from .placements import placements_command
+
+    params = {k: v for k, v in (("iterations", args.iterations), ("points", args.points),
+                                ("patches", args.patches), ("tie", args.tie)) if v is not None}
+    print(placements_command(table=args.table, output=args.output, **params)["message"])
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="pinsym", description="Exact symbolic enumeration of pinwheel tilings.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -179,6 +206,25 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--depth", type=_depth, default=8, help="depth of the verification patch of P (default 8)")
     p.add_argument("--out", default="tables", help="table directory (default tables/)")
     p.set_defaults(run=_cmd_enumerate)
+
+    p = sub.add_parser("sample", help="table-driven pinwheel point set in the unit square (or a window)")
+    p.add_argument("-n", type=_count, required=True, help="number of points (in expectation under a density)")
+    p.add_argument("-s", "--seed", type=int, help="random seed (reproducible)")
+    p.add_argument("--density", help="greyscale PNG: brighter is denser (see --invert)")
+    p.add_argument("--invert", action="store_true", help="darker is denser")
+    p.add_argument("--window", nargs=4, type=_exact, metavar=("X0", "Y0", "X1", "Y1"), help="inside the unit square")
+    p.add_argument("--placement", default="optimized", help="optimized, centroid, fixed-point or vertex")
+    p.add_argument("-o", "--output", help="output file: .txt (one point per line), .csv or .npy")
+    p.set_defaults(run=_cmd_sample)
+
+    p = sub.add_parser("placements", help="optimise per-configuration sample offsets into tables/placements.json")
+    p.add_argument("--table", help="configuration table (default tables/configurations.json)")
+    p.add_argument("-o", "--output", help="output file (default tables/placements.json)")
+    p.add_argument("--iterations", type=int)
+    p.add_argument("--points", type=int)
+    p.add_argument("--patches", type=int)
+    p.add_argument("--tie", type=float)
+    p.set_defaults(run=_cmd_placements)
 
     p = sub.add_parser("check-table", help="check a configuration table file; exit 2 naming its first problem")
     p.add_argument("file", help="configurations.json, or the directory holding it")
