@@ -49,6 +49,7 @@ JSON_NAME = "configurations.json"
 CSV_NAME = "configurations.csv"
 SCHEMA_FILE = "schema.json"
 SUMS_NAME = "SHA256SUMS"
+DATA_SUFFIXES = (".json", ".csv")  # the files SHA256SUMS covers
 
 CONVENTIONS = {
     "child_order": "c1..c5 as in child_maps; children[i-1] is the id of child ci",
@@ -237,8 +238,8 @@ def write_tables(table: dict, out_dir) -> list[Path]:
     """Write configurations.json, configurations.csv, schema.json and SHA256SUMS into ``out_dir``.
 
     Each file is written atomically (temporary file in ``out_dir``, fsync, ``os.replace``).
-    SHA256SUMS, in ``sha256sum`` format, covers every regular file of ``out_dir`` except itself and
-    dot-files, sorted by name.  Returns the paths written.
+    SHA256SUMS, in ``sha256sum`` format, covers every data file of ``out_dir`` (see
+    :func:`write_sums`).  Returns the paths written.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -252,15 +253,16 @@ def write_tables(table: dict, out_dir) -> list[Path]:
 
 
 def write_sums(out_dir) -> Path:
-    """Rewrite ``out_dir``/SHA256SUMS (atomically) over every regular file there except itself and
-    dot-files, sorted by name, in ``sha256sum`` format; return its path.
+    """Rewrite ``out_dir``/SHA256SUMS (atomically) over every data file there (``.json``, ``.csv``;
+    not dot-files), sorted by name, in ``sha256sum`` format; return its path.
 
-    Every writer of a file in the table directory calls this after writing, so the sums always
-    cover the directory as it is (``load_table`` checks every file listed).
+    Every writer of a data file in the table directory calls this after writing, so the sums
+    always cover the directory as it is (``load_table`` checks every file listed). Documentation
+    beside the data (a README) is not covered: editing it must not make the table unloadable.
     """
     out = Path(out_dir)
     names = sorted(p.name for p in out.iterdir()
-                   if p.is_file() and p.name != SUMS_NAME and not p.name.startswith("."))
+                   if p.is_file() and p.suffix in DATA_SUFFIXES and not p.name.startswith("."))
     sums = "".join(f"{_sha256(out / name)}  {name}\n" for name in names)
     _write_atomic(out / SUMS_NAME, sums.encode("utf-8"))
     return out / SUMS_NAME

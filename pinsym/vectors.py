@@ -21,7 +21,13 @@ The vectors (all documented in the file's own ``conventions`` and in ``tables/RE
   subtree holds and the exact sum of their corners;
 - ``mirrors``: per configuration its mirror and the mirrors of its children, which must be the
   mirror's children;
-- ``samples``: sample points of the sampler, once its deterministic core exists (empty for now).
+- ``samples``: the sample point of every tile of a subtree, for each placement of
+  ``placements.json`` (a tile with map F and configuration c has its point at F(offsets[c])), the
+  start tile placed by a fixed similarity; decimals, to within a stated tolerance.
+
+The sampler's realisations (``pinsym.sampler.sample``) draw their root from numpy's generator and
+cannot be reproduced outside numpy; what a consumer must reproduce is the rule above, the sampler's
+deterministic core, which is what the ``samples`` vectors fix.
 
 The paths come from a fixed 32-bit linear congruential generator, so the file depends on nothing
 but the table and is byte-identical on regeneration.
@@ -31,6 +37,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import time
 from fractions import Fraction
 from pathlib import Path
@@ -44,6 +51,7 @@ __all__ = [
     "vector_paths",
     "follow",
     "subtree",
+    "sample_points",
     "build_vectors",
     "vectors_json",
     "write_vectors",
@@ -53,6 +61,8 @@ __all__ = [
 
 VECTORS_NAME = "vectors.json"
 VECTORS_SCHEMA = "pinsym.vectors/1"
+PLACEMENTS_NAME = "placements.json"
+PLACEMENTS_SCHEMA = "pinsym.placements/1"
 PATHS = 40
 MAX_LENGTH = 12
 LCG_SEED = 20240611
@@ -74,9 +84,20 @@ CONVENTIONS = {
                 " have configuration i, and corner_sum is the exact sum of their corners A, B, C",
     "mirrors": "for every configuration: its mirror, and the mirrors of its children in slot"
                " order, which are the children of the mirror",
-    "samples": "sample points of a deterministic sampler core, as decimal strings, to within"
-               " the stated absolute tolerance; empty until that core exists",
+    "samples": "for placement p of placements.json (samples.placements.sha256), every one of the"
+               " 5^depth descendants of the start tile, in slot order (the first path 0,0,...,0,"
+               " the last 4,4,...,4), has its point at S(F(offsets[c])), F its map and c its"
+               " configuration, S the similarity x -> matrix x + offset placing the start tile;"
+               " optimized offsets are read as exact decimals; points are rounded to"
+               " samples.decimals places and hold to within samples.tolerance",
 }
+SAMPLE_DEPTH = 3
+SAMPLE_DECIMALS = 15
+SAMPLE_TOLERANCE = "1e-12"
+SIMILARITIES = (  # (start id, similarity): a turn by arctan(1/2) at scale 3/sqrt5, and a mirror
+    (0, {"matrix": [["6/5", "-3/5"], ["3/5", "6/5"]], "offset": ["-7/3", "11/4"]}),
+    (1, {"matrix": [["1", "1/2"], ["1/2", "-1"]], "offset": ["1/2", "-1"]}),
+)
 
 
 def _text(q: Fraction) -> str:
@@ -164,16 +185,51 @@ def subtree(table: dict, start: int, depth: int) -> dict:
             "corner_sum": {p: [_text(v) for v in xy] for p, xy in total.items()}}
 
 
-def _samples_section() -> dict:
+def _decimal(q: Fraction, places: int = SAMPLE_DECIMALS) -> str:
+    n = round(q * 10**places)
+    return f"{'-' if n < 0 else ''}{abs(n) // 10**places}.{abs(n) % 10**places:0{places}d}"
+
+
+def sample_points(table: dict, offsets, start: int, similarity: dict, depth: int) -> list:
+    """The exact point of every descendant of ``start`` after ``depth`` steps, in slot order:
+    S(F(offsets[c])) (see ``CONVENTIONS["samples"]``); ``offsets`` are exact strings."""
+    rows, maps = table["configurations"], _child_maps(table)
+    s = ([[Fraction(x) for x in row] for row in similarity["matrix"]],
+         [Fraction(x) for x in similarity["offset"]])
+    level = [(start, s)]
+    for _ in range(depth):
+        level = [(rows[c]["children"][k], _compose(f, maps[k])) for c, f in level for k in range(5)]
+    points = []
+    for c, (m, o) in level:
+        x, y = (Fraction(v) for v in offsets[c])
+        points.append((m[0][0] * x + m[0][1] * y + o[0], m[1][0] * x + m[1][1] * y + o[1]))
+    return points
+
+
+def _samples_section(table: dict, placements: dict | None, placements_sha256: str | None) -> dict:
+    if placements is None:
+        return {"status": f"pending: no {PLACEMENTS_NAME} beside the table", "vectors": []}
+    vectors = []
+    for name in sorted(placements["placements"]):
+        offsets = placements["placements"][name]["offsets"]
+        for start, similarity in SIMILARITIES:
+            points = sample_points(table, offsets, start, similarity, SAMPLE_DEPTH)
+            vectors.append({"placement": name, "start": start, "similarity": similarity,
+                            "depth": SAMPLE_DEPTH,
+                            "points": [[_decimal(x), _decimal(y)] for x, y in points]})
     return {
-        "status": "pending: no deterministic sampler core to generate them from yet",
-        "tolerance": None,
-        "vectors": [],
+        "placements": {"file": PLACEMENTS_NAME, "schema": placements["schema"],
+                       "sha256": placements_sha256},
+        "decimals": SAMPLE_DECIMALS,
+        "tolerance": SAMPLE_TOLERANCE,
+        "vectors": vectors,
     }
 
 
-def build_vectors(table: dict, table_sha256: str) -> dict:
-    """The conformance vectors of a (checked) table; ``table_sha256`` is its file's digest."""
+def build_vectors(table: dict, table_sha256: str, placements: dict | None = None,
+                  placements_sha256: str | None = None) -> dict:
+    """The conformance vectors of a (checked) table; ``table_sha256`` is its file's digest, and
+    ``placements`` (with its file's digest) the placements document the samples are made from."""
     rows = table["configurations"]
     subdivision = []
     for start, path in vector_paths(len(rows)):
@@ -191,13 +247,33 @@ def build_vectors(table: dict, table_sha256: str) -> dict:
         "subdivision": subdivision,
         "subtrees": [subtree(table, start, depth) for start, depth in SUBTREES],
         "mirrors": mirrors,
-        "samples": _samples_section(),
+        "samples": _samples_section(table, placements, placements_sha256),
     }
 
 
 def vectors_json(vectors: dict) -> str:
     """The canonical text: ``indent=1`` JSON, ``\\n`` line ends, as for the table."""
     return json.dumps(vectors, indent=1, ensure_ascii=False) + "\n"
+
+
+def _read_placements(directory: Path, table: dict):
+    """The placements document beside the table and its sha256, or (None, None) when there is none;
+    it must have been computed for this table."""
+    from .sampler import tiling_from_table
+
+    path = directory / PLACEMENTS_NAME
+    if not path.is_file():
+        return None, None
+    data = path.read_bytes()
+    try:
+        doc = json.loads(data.decode("utf-8"))
+    except ValueError as error:
+        raise TableError(f"{PLACEMENTS_NAME} is not valid JSON: {error}") from None
+    if not isinstance(doc, dict) or doc.get("schema") != PLACEMENTS_SCHEMA:
+        raise TableError(f"{PLACEMENTS_NAME} is not a {PLACEMENTS_SCHEMA} document")
+    if doc.get("table_digest") != tiling_from_table(table).digest:
+        raise TableError(f"{PLACEMENTS_NAME} was computed for another table; run `pinsym placements`")
+    return doc, hashlib.sha256(data).hexdigest()
 
 
 def write_vectors(table_dir="tables") -> dict:
@@ -210,9 +286,11 @@ def write_vectors(table_dir="tables") -> dict:
     directory = Path(table_dir)
     table = load_table(directory / JSON_NAME)
     digest = hashlib.sha256((directory / JSON_NAME).read_bytes()).hexdigest()
-    vectors = build_vectors(table, digest)
+    placements, placements_digest = _read_placements(directory, table)
+    vectors = build_vectors(table, digest, placements, placements_digest)
     path = directory / VECTORS_NAME
     write_text(path, vectors_json(vectors))
+    os.chmod(path, 0o644)  # readable like the table beside it (the temporary file was private)
     write_sums(directory)
     return {"path": path, "paths": len(vectors["subdivision"]),
             "steps": sum(len(v["steps"]) for v in vectors["subdivision"]),
@@ -220,12 +298,13 @@ def write_vectors(table_dir="tables") -> dict:
             "samples": len(vectors["samples"]["vectors"]), "seconds": time.perf_counter() - start}
 
 
-def check_vectors(vectors: dict) -> list[str]:
-    """Check vectors against pinsym's own geometry and rules (not the table): one message per failure.
+def check_vectors(vectors: dict, table_dir="tables") -> list[str]:
+    """Check vectors against pinsym's own geometry, rules and sampler: one message per failure.
 
     Corners are re-derived with :class:`pinsym.tiles.Tile` (subdivision by the DESIGN weights, over
     QQ<sqrt5>) and with the exact integer patches; ids with the substitution rules on strings and
-    the canonical ids of the configuration graph.
+    the canonical ids of the configuration graph; sample points in float64 from the sampler's own
+    reading of the table and placements in ``table_dir`` (``load_tiling``, ``placement_offsets``).
     """
     from .graph import canonical_ids, configuration_graph
     from .patches import build_patch
@@ -271,6 +350,35 @@ def check_vectors(vectors: dict) -> list[str]:
         if (vector["mirror"] != ids[mirror_string(s)] or vector["children_mirrors"]
                 != [ids[mirror_string(t)] for t in child_strings(s)]):
             failures.append(f"mirrors: configuration {vector['id']} disagrees")
+    failures += _check_samples(vectors["samples"], Path(table_dir))
+    return failures
+
+
+def _check_samples(samples: dict, directory: Path) -> list[str]:
+    import numpy as np
+
+    from .placements import placement_offsets
+    from .sampler import load_tiling
+
+    if not samples["vectors"]:
+        return [] if not (directory / PLACEMENTS_NAME).is_file() else [f"no sample vectors but a {PLACEMENTS_NAME}"]
+    tiling = load_tiling(directory / JSON_NAME)
+    tolerance = float(samples["tolerance"])
+    failures = []
+    for n, vector in enumerate(samples["vectors"]):
+        offsets = placement_offsets(tiling, vector["placement"], path=directory / PLACEMENTS_NAME)
+        lin = np.array([[[float(Fraction(x)) for x in row] for row in vector["similarity"]["matrix"]]])
+        off = np.array([[float(Fraction(x)) for x in vector["similarity"]["offset"]]])
+        cfg = np.array([vector["start"]])
+        for _ in range(vector["depth"]):
+            off = (np.einsum("nab,kb->nka", lin, tiling.off) + off[:, None, :]).reshape(-1, 2)
+            lin = np.einsum("nab,kbc->nkac", lin, tiling.lin).reshape(-1, 2, 2)
+            cfg = tiling.children[cfg].reshape(-1)
+        points = np.einsum("nab,nb->na", lin, offsets[cfg]) + off
+        expected = np.array([[float(x) for x in p] for p in vector["points"]])
+        if expected.shape != points.shape or np.abs(points - expected).max() > tolerance:
+            failures.append(f"samples {n} ({vector['placement']}, start {vector['start']}) disagree"
+                            f" with the sampler's points")
     return failures
 
 

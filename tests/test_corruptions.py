@@ -24,7 +24,7 @@ from pinsym.tables import TableError, load_table, table_json, write_sums
 
 ROOT = Path(__file__).resolve().parents[1]
 TABLES = ROOT / "tables"
-FILES = ("configurations.json", "configurations.csv", "schema.json", "SHA256SUMS")
+FILES = tuple(line.split("  ")[1] for line in (TABLES / "SHA256SUMS").read_text().splitlines()) + ("SHA256SUMS",)
 DATA = (TABLES / "configurations.json").read_bytes()
 TABLE = json.loads(DATA)
 COUNT = TABLE["count"]
@@ -152,7 +152,7 @@ def sums_damage():
     digit = st.tuples(st.integers(0, len(lines) - 1), st.integers(0, 63), st.sampled_from("0123456789abcdef"))
     swap = st.tuples(st.integers(0, len(lines) - 1), st.integers(0, len(lines) - 1)).filter(
         lambda ij: lines[ij[0]][:64] != lines[ij[1]][:64])
-    rename = st.tuples(st.integers(0, len(lines) - 1), st.sampled_from([*FILES[:3], "vectors.json", "other.json"]))
+    rename = st.tuples(st.integers(0, len(lines) - 1), st.sampled_from([*FILES[:-1], "other.json"]))
 
     def digit_changed(args):
         i, at, c = args

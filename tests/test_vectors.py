@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from pinsym.cli import main
-from pinsym.tables import load_table
+from pinsym.tables import TableError, load_table
 from pinsym.vectors import (
     MAX_LENGTH,
     VECTORS_SCHEMA,
@@ -24,7 +24,7 @@ from pinsym.vectors import (
 
 ROOT = Path(__file__).resolve().parents[1]
 TABLES = ROOT / "tables"
-TABLE_FILES = ("configurations.json", "configurations.csv", "schema.json")
+TABLE_FILES = ("configurations.json", "configurations.csv", "placements.json", "schema.json")
 
 
 @pytest.fixture(scope="module")
@@ -40,8 +40,9 @@ def table_dir(tmp_path):
 
 
 def test_committed_vectors_are_what_the_code_generates():
-    data = (TABLES / "configurations.json").read_bytes()
-    expected = vectors_json(build_vectors(load_table(TABLES), hashlib.sha256(data).hexdigest()))
+    data, placements = ((TABLES / name).read_bytes() for name in ("configurations.json", "placements.json"))
+    expected = vectors_json(build_vectors(load_table(TABLES), hashlib.sha256(data).hexdigest(),
+                                          json.loads(placements), hashlib.sha256(placements).hexdigest()))
     assert (TABLES / "vectors.json").read_text() == expected, "run `pinsym vectors`"
 
 
@@ -67,7 +68,7 @@ def test_every_vector_agrees_with_the_geometry_and_the_rules(committed):
     assert check_vectors(committed) == []
 
 
-@pytest.mark.parametrize("damage", ["corner", "id", "mirror id", "count", "corner sum", "mirror"])
+@pytest.mark.parametrize("damage", ["corner", "id", "mirror id", "count", "corner sum", "mirror", "sample"])
 def test_a_wrong_vector_is_caught_by_the_geometry(committed, damage):
     bad = copy.deepcopy(committed)
     if damage == "corner":
@@ -80,8 +81,11 @@ def test_a_wrong_vector_is_caught_by_the_geometry(committed, damage):
         bad["subtrees"][0]["counts"][0] += 1
     elif damage == "corner sum":
         bad["subtrees"][0]["corner_sum"]["C"][0] = "0"
-    else:
+    elif damage == "mirror":
         bad["mirrors"][3]["children_mirrors"].reverse()
+    else:
+        x = Fraction(bad["samples"]["vectors"][-1]["points"][-1][0])
+        bad["samples"]["vectors"][-1]["points"][-1][0] = str(float(x + Fraction(1, 10**11)))
     assert len(check_vectors(bad)) == 1
 
 
@@ -104,7 +108,30 @@ def test_vectors_hold_exact_strings_only(committed):
 
     assert committed["schema"] == VECTORS_SCHEMA
     assert walk(committed)
-    assert committed["samples"]["vectors"] == []
+
+
+def test_samples_cover_every_placement_at_both_similarities(committed):
+    samples = committed["samples"]
+    placements = json.loads((TABLES / "placements.json").read_text())["placements"]
+    assert sorted({v["placement"] for v in samples["vectors"]}) == sorted(placements)
+    assert len(samples["vectors"]) == 2 * len(placements)
+    assert all(len(v["points"]) == 5 ** v["depth"] for v in samples["vectors"])
+    assert samples["tolerance"] == "1e-12" and samples["decimals"] == 15
+
+
+def test_samples_without_placements_are_pending(table_dir):
+    (table_dir / "placements.json").unlink()
+    write_vectors(table_dir)
+    samples = json.loads((table_dir / "vectors.json").read_text())["samples"]
+    assert samples["vectors"] == [] and samples["status"].startswith("pending")
+    assert check_vectors(json.loads((table_dir / "vectors.json").read_text()), table_dir) == []
+
+
+def test_placements_for_another_table_are_refused(table_dir):
+    path = table_dir / "placements.json"
+    path.write_text(path.read_text().replace('"table_digest": "', '"table_digest": "0', 1))
+    with pytest.raises(TableError, match="computed for another table"):
+        write_vectors(table_dir)
 
 
 def test_every_step_has_the_chirality_its_corners_say(committed):

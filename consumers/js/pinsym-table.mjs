@@ -340,6 +340,77 @@ export function corners(table, tile) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Sampling: one point per tile, at its configuration's offset (tables/placements.json).
+
+export const PLACEMENTS_SCHEMA = "pinsym.placements/1";
+
+// An exact offset: a canonical rational ("4/3") or a decimal ("1.522572304601"), read exactly.
+export function parseOffset(text, where) {
+  if (typeof text === "string" && /^-?[0-9]+\.[0-9]+$/.test(text)) {
+    const [whole, frac] = text.replace("-", "").split(".");
+    const q = rat(BigInt(whole + frac), 10n ** BigInt(frac.length));
+    return text.startsWith("-") ? [-q[0], q[1]] : q;
+  }
+  return parseRational(text, where);
+}
+
+// JSON with sorted keys and no spaces, as Python's json.dumps(sort_keys=True, separators=(",", ":")).
+function sortedJSON(value) {
+  if (Array.isArray(value)) return `[${value.map(sortedJSON).join(",")}]`;
+  if (value && typeof value === "object") {
+    return `{${Object.keys(value).sort().map((k) => `${JSON.stringify(k)}:${sortedJSON(value[k])}`).join(",")}}`;
+  }
+  return JSON.stringify(value);
+}
+
+// The digest placements.json names its table by: sha256 of what the sampler reads.
+export function samplerDigest(table) {
+  const core = {
+    prototile: table.prototile,
+    child_maps: table.child_maps,
+    configurations: table.configurations.map((c) => [c.id, c.children, c.chirality, c.frequency]),
+  };
+  return sha256(Buffer.from(sortedJSON(core), "utf-8"));
+}
+
+// Load placements.json for a checked table: { name: offsets as exact [x, y] rationals }.
+export function loadPlacements(path, table) {
+  const bytes = readBytes(path, path);
+  let doc;
+  try { doc = JSON.parse(bytes.toString("utf-8")); } catch (error) { fail(`${basename(path)} is not valid JSON: ${error.message.split("\n")[0]}`); }
+  if (!doc || doc.schema !== PLACEMENTS_SCHEMA) fail(`${basename(path)} is not a ${PLACEMENTS_SCHEMA} document`);
+  if (doc.table_digest !== samplerDigest(table)) fail(`${basename(path)} was computed for another table`);
+  if (doc.count !== table.count || typeof doc.placements !== "object") fail(`${basename(path)} does not hold ${table.count} offsets per placement`);
+  const out = {};
+  for (const [name, placement] of Object.entries(doc.placements)) {
+    if (!Array.isArray(placement.offsets) || placement.offsets.length !== table.count) fail(`placement ${name} does not have ${table.count} offsets`);
+    out[name] = placement.offsets.map((p, i) => {
+      if (!Array.isArray(p) || p.length !== 2) fail(`placement ${name} offset ${i} is not a point`);
+      return p.map((x, j) => parseOffset(x, `placement ${name} offset ${i}[${j}]`));
+    });
+  }
+  return out;
+}
+
+// The exact point of a tile: F(offsets[id]).
+export const samplePoint = (tile, offsets) => apply(tile, offsets[tile.id]);
+
+// The points of all 5^depth descendants of `tile`, in slot order.
+export function samplePoints(table, tile, offsets, depth) {
+  let level = [tile];
+  for (let d = 0; d < depth; d++) level = level.flatMap((t) => children(table, t));
+  return level.map((t) => samplePoint(t, offsets));
+}
+
+// A tile placed by a similarity {matrix, offset} (exact strings): configuration id, map S.
+export function placed(table, id, similarity) {
+  const tile = start(table, id);
+  tile.m = similarity.matrix.map((row, i) => row.map((x, j) => parseRational(x, `similarity.matrix[${i}][${j}]`)));
+  tile.o = similarity.offset.map((x, i) => parseRational(x, `similarity.offset[${i}]`));
+  return tile;
+}
+
+// ---------------------------------------------------------------------------------------------
 
 if (process.argv[1] && import.meta.url === pathToFileURL(process.argv[1]).href) {
   const path = process.argv[2];

@@ -9,7 +9,10 @@ import { createHash } from "node:crypto";
 import { readFileSync } from "node:fs";
 import { dirname, join } from "node:path";
 
-import { TableError, add, child, corners, cornerValues, format, loadTable, start, ZERO } from "./pinsym-table.mjs";
+import {
+  TableError, ZERO, add, child, cornerValues, corners, format, loadPlacements, loadTable, parseOffset, placed,
+  samplePoints, sign, start, sub,
+} from "./pinsym-table.mjs";
 
 const [vectorsPath, tableArg] = process.argv.slice(2);
 if (!vectorsPath) {
@@ -94,5 +97,31 @@ vectors.mirrors.forEach((v) => {
   check(row.mirror === v.mirror && rows[row.mirror].mirror === v.id && same(mirrors, v.children_mirrors)
     && same(rows[row.mirror].children, v.children_mirrors), `mirrors: configuration ${v.id}`);
 });
+
+// Samples: every descendant's point S(F(offsets[c])), exact, against decimals within the tolerance.
+const samples = vectors.samples;
+if (samples.vectors.length > 0) {
+  const placementsPath = join(dirname(tablePath), samples.placements.file);
+  let placements;
+  try {
+    placements = loadPlacements(placementsPath, table);
+    const sum = createHash("sha256").update(readFileSync(placementsPath)).digest("hex");
+    check(sum === samples.placements.sha256, `the samples are for ${samples.placements.file} sha256 ${samples.placements.sha256}, not ${sum}`);
+  } catch (error) {
+    if (!(error instanceof TableError)) throw error;
+    check(false, `placements ${placementsPath}: ${error.message}`);
+    finish();
+  }
+  const tolerance = parseOffset(samples.tolerance.replace(/^1e-([0-9]+)$/, (_, k) => `0.${"0".repeat(Number(k) - 1)}1`), "tolerance");
+  samples.vectors.forEach((v, n) => {
+    const points = samplePoints(table, placed(table, v.start, v.similarity), placements[v.placement], v.depth);
+    const far = points.findIndex((p, i) => [0, 1].some((j) => {
+      const d = sub(p[j], parseOffset(v.points[i][j], "point"));
+      return sign(sub(tolerance, d[0] < 0n ? [-d[0], d[1]] : d)) < 0;
+    }));
+    check(points.length === v.points.length && far < 0,
+      `samples ${n} (${v.placement}, start ${v.start}, depth ${v.depth}) point ${far}: got [${points[far]?.map((x) => Number(x[0]) / Number(x[1]))}], expected [${v.points[far]}]`);
+  });
+}
 
 finish();
