@@ -152,11 +152,6 @@ class Tile:
     C: tuple
 
     @classmethod
-    def from_text(cls, corners) -> "Tile":
-        """A tile from three corners of exact number strings, e.g. [["2","0"],["2","1"],["0","0"]]."""
-        return cls(*(tuple(field.parse(str(c)) for c in corner) for corner in corners))
-
-    @classmethod
     def prototile(cls) -> "Tile":
         return cls(*(tuple(field.element(c) for c in corner) for corner in PROTOTILE))
 
@@ -183,9 +178,6 @@ class Tile:
     def orientation(self) -> Orientation:
         return orientation_of(self.matrix)
 
-    def point(self, name: str) -> tuple:
-        return self.D if name == "D" else getattr(self, name)
-
     def children(self) -> tuple["Tile", ...]:
         """The five children c1..c5, by the exact weights of ``CHILDREN``."""
         s = tuple(b - a for a, b in zip(self.A, self.B))
@@ -198,15 +190,6 @@ class Tile:
                 corners.append(tuple(a + ku * si + kv * li for a, si, li in zip(self.A, s, l)))
             out.append(Tile(*corners))
         return tuple(out)
-
-    def transformed(self, matrix, offset) -> "Tile":
-        """The image under x -> matrix x + offset (entries exact field elements)."""
-        (m00, m01), (m10, m11) = matrix
-
-        def image(p):
-            return (m00 * p[0] + m01 * p[1] + offset[0], m10 * p[0] + m11 * p[1] + offset[1])
-
-        return Tile(image(self.A), image(self.B), image(self.C))
 
     def as_text(self) -> list[list[str]]:
         return [[field.to_text(x) for x in corner] for corner in (self.A, self.B, self.C)]
