@@ -16,13 +16,12 @@ import csv
 import hashlib
 import io
 import json
-import os
 import re
-import tempfile
 from fractions import Fraction
 from functools import lru_cache
 from pathlib import Path
 
+from pinsym.atomic import write_bytes
 from pinsym.graph import canonical_order, frequencies
 from pinsym.rules import child_strings
 from pinsym.strings import mirror_string, validate_string
@@ -215,21 +214,6 @@ def table_csv(table: dict) -> str:
     return out.getvalue()
 
 
-def _write_atomic(path: Path, data: bytes) -> None:
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(handle, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.chmod(temporary, 0o644)
-        os.replace(temporary, path)
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
-
-
 def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
@@ -246,7 +230,7 @@ def write_tables(table: dict, out_dir) -> list[Path]:
     written = []
     for name, text in ((JSON_NAME, table_json(table)), (CSV_NAME, table_csv(table)),
                        (SCHEMA_FILE, _dump(SCHEMA))):
-        _write_atomic(out / name, text.encode("utf-8"))
+        write_bytes(out / name, text.encode("utf-8"))
         written.append(out / name)
     written.append(write_sums(out))
     return written
@@ -264,7 +248,7 @@ def write_sums(out_dir) -> Path:
     names = sorted(p.name for p in out.iterdir()
                    if p.is_file() and p.suffix in DATA_SUFFIXES and not p.name.startswith("."))
     sums = "".join(f"{_sha256(out / name)}  {name}\n" for name in names)
-    _write_atomic(out / SUMS_NAME, sums.encode("utf-8"))
+    write_bytes(out / SUMS_NAME, sums.encode("utf-8"))
     return out / SUMS_NAME
 
 

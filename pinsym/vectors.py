@@ -37,7 +37,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import os
 import time
 from fractions import Fraction
 from pathlib import Path
@@ -290,7 +289,6 @@ def write_vectors(table_dir="tables") -> dict:
     vectors = build_vectors(table, digest, placements, placements_digest)
     path = directory / VECTORS_NAME
     write_text(path, vectors_json(vectors))
-    os.chmod(path, 0o644)  # readable like the table beside it (the temporary file was private)
     write_sums(directory)
     return {"path": path, "paths": len(vectors["subdivision"]),
             "steps": sum(len(v["steps"]) for v in vectors["subdivision"]),
