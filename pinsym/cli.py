@@ -176,6 +176,14 @@ def _cmd_placements(args) -> int:
     return 0
 
 
+def _cmd_spectrum(args) -> int:
+    from .plots import spectrum_command
+
+    summary = spectrum_command(args.n, seeds=args.seeds, placement=args.placement, output=args.output)
+    print(summary["message"] + (f"\nwrote {summary['output']}" if summary["output"] else ""))
+    return 0
+
+
 def _parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="pinsym", description="Exact symbolic enumeration of pinwheel tilings.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -225,6 +233,14 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--patches", type=int)
     p.add_argument("--tie", type=float)
     p.set_defaults(run=_cmd_placements)
+
+    p = sub.add_parser("spectrum", help="Figure 2: point set, averaged power spectrum and radial profile per placement")
+    p.add_argument("-n", type=_count, default=4096, help="points per realisation (default 4096)")
+    p.add_argument("--seeds", type=_count, default=32, help="realisations averaged (default 32)")
+    p.add_argument("--placement", default="all",
+                   help="all (centroid, fixed-point, vertex, optimized), one placement, random or jittered")
+    p.add_argument("-o", "--output", help="figure file: .png, .svg or .pdf")
+    p.set_defaults(run=_cmd_spectrum)
 
     p = sub.add_parser("check-table", help="check a configuration table file; exit 2 naming its first problem")
     p.add_argument("file", help="configurations.json, or the directory holding it")

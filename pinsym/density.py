@@ -17,7 +17,7 @@ zero everywhere (in the window), or a file that is not an image.
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
@@ -41,15 +41,41 @@ def _check_values(values: np.ndarray, what: str) -> None:
         raise ValueError(f"{what} is zero everywhere")
 
 
-def _max_pyramid(grid: np.ndarray) -> list[np.ndarray]:
-    """Level l holds the maximum over blocks of 2^l x 2^l pixels (edge blocks may be partial)."""
+def _max_pyramid(grid: np.ndarray, op=np.maximum) -> list[np.ndarray]:
+    """Level l holds the maximum (or ``op``, e.g. ``np.minimum``) over blocks of 2^l x 2^l pixels
+    (edge blocks may be partial)."""
     levels = [grid]
     while max(levels[-1].shape) > 1:
         g = levels[-1]
         h, w = g.shape
         g = np.pad(g, ((0, h % 2), (0, w % 2)), mode="edge")
-        levels.append(np.maximum.reduce([g[0::2, 0::2], g[1::2, 0::2], g[0::2, 1::2], g[1::2, 1::2]]))
+        levels.append(op.reduce([g[0::2, 0::2], g[1::2, 0::2], g[0::2, 1::2], g[1::2, 1::2]]))
     return levels
+
+
+def _block_bound(pyramid, op, shape, lx, ly, hx, hy) -> np.ndarray:
+    """``op`` (max or min) of the grid over each box ``[lx, hx] x [ly, hy]``, bounded by the 2 x 2
+    block of the finest pyramid level whose cells cover the box (so an upper bound for max, a lower
+    bound for min)."""
+    h, w = shape
+    c0 = np.clip(np.floor(lx * w), 0, w - 1).astype(np.int64)
+    c1 = np.clip(np.floor(hx * w), 0, w - 1).astype(np.int64)
+    r0 = np.clip(np.floor((1.0 - hy) * h), 0, h - 1).astype(np.int64)
+    r1 = np.clip(np.floor((1.0 - ly) * h), 0, h - 1).astype(np.int64)
+    span = np.maximum(c1 - c0, r1 - r0)
+    level = np.zeros(span.shape, dtype=np.int64)
+    nz = span > 0
+    level[nz] = np.floor(np.log2(span[nz])).astype(np.int64) + 1
+    level = np.minimum(level, len(pyramid) - 1)
+    out = np.empty(len(lx))
+    for lv in np.unique(level):
+        sel = np.flatnonzero(level == lv)
+        g = pyramid[lv]
+        gh, gw = g.shape
+        a0, a1 = c0[sel] >> lv, np.minimum(c1[sel] >> lv, gw - 1)
+        b0, b1 = r0[sel] >> lv, np.minimum(r1[sel] >> lv, gh - 1)
+        out[sel] = op(op(g[b0, a0], g[b0, a1]), op(g[b1, a0], g[b1, a1]))
+    return out
 
 
 @dataclass(frozen=True)
@@ -62,6 +88,7 @@ class GridDensity:
 
     grid: np.ndarray
     pyramid: tuple
+    floor_pyramid: tuple | None = field(default=None, compare=False, repr=False)  # built on first use
 
     @classmethod
     def from_array(cls, array, what: str = "density") -> "GridDensity":
@@ -82,25 +109,13 @@ class GridDensity:
     def upper_bound(self, lx, ly, hx, hy) -> np.ndarray:
         """An upper bound of the density over each box ``[lx, hx] x [ly, hy]``: the maximum over the
         2 x 2 block of the finest pyramid level whose cells cover the box."""
-        h, w = self.grid.shape
-        c0 = np.clip(np.floor(lx * w), 0, w - 1).astype(np.int64)
-        c1 = np.clip(np.floor(hx * w), 0, w - 1).astype(np.int64)
-        r0 = np.clip(np.floor((1.0 - hy) * h), 0, h - 1).astype(np.int64)
-        r1 = np.clip(np.floor((1.0 - ly) * h), 0, h - 1).astype(np.int64)
-        span = np.maximum(c1 - c0, r1 - r0)
-        level = np.zeros(span.shape, dtype=np.int64)
-        nz = span > 0
-        level[nz] = np.floor(np.log2(span[nz])).astype(np.int64) + 1
-        level = np.minimum(level, len(self.pyramid) - 1)
-        out = np.empty(len(lx))
-        for lv in np.unique(level):
-            sel = np.flatnonzero(level == lv)
-            g = self.pyramid[lv]
-            gh, gw = g.shape
-            a0, a1 = c0[sel] >> lv, np.minimum(c1[sel] >> lv, gw - 1)
-            b0, b1 = r0[sel] >> lv, np.minimum(r1[sel] >> lv, gh - 1)
-            out[sel] = np.maximum(np.maximum(g[b0, a0], g[b0, a1]), np.maximum(g[b1, a0], g[b1, a1]))
-        return out
+        return _block_bound(self.pyramid, np.maximum, self.grid.shape, lx, ly, hx, hy)
+
+    def lower_bound(self, lx, ly, hx, hy) -> np.ndarray:
+        """A lower bound of the density over each box: the same block of the minimum pyramid."""
+        if self.floor_pyramid is None:
+            object.__setattr__(self, "floor_pyramid", tuple(_max_pyramid(self.grid, np.minimum)))
+        return _block_bound(self.floor_pyramid, np.minimum, self.grid.shape, lx, ly, hx, hy)
 
     def integral(self, window=UNIT_SQUARE) -> float:
         x0, y0, x1, y1 = window

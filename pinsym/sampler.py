@@ -412,10 +412,16 @@ def _descend(layout, tiles, levels, window):
     return tiles
 
 
-def _expand(layout, tiles, levels, only_depth=None):
-    """Points of the tiles' descendants (``descendants(levels)``) as (tiles, s) arrays."""
+def _expand(layout, tiles, levels, only_depth=None, from_depth=0):
+    """Points of the tiles' descendants (``descendants(levels)``) as (tiles, s) arrays: all depths,
+    depth ``only_depth`` alone, or the depths ``from_depth..levels``."""
     qx, qy, key, depth = layout.descendants(levels)
-    cols = slice(None) if only_depth is None else np.flatnonzero(depth == only_depth)
+    if only_depth is not None:
+        cols = np.flatnonzero(depth == only_depth)
+    elif from_depth > 0:
+        cols = np.flatnonzero(depth >= from_depth)
+    else:
+        cols = slice(None)
     qx, qy, key, depth = qx[:, cols], qy[:, cols], key[:, cols], depth[cols]
     gx, gy = qx[tiles.cfg], qy[tiles.cfg]
     a, b, c, d, e, f = (v[:, None] for v in (tiles.a, tiles.b, tiles.c, tiles.d, tiles.e, tiles.f))
@@ -517,21 +523,49 @@ def _adaptive(layout: _Layout, dens, scale: float, window, rng) -> np.ndarray:
         tiles = tiles.take(need).children(layout)
     box = tiles.boxes(layout.tiling)
     need = _meets(box, window)
-    deep = need & ((levels > coarsest) | (_bound(dens, box, need) * (scale * a0 * 5.0**levels) > 1.0))
-    shallow = tiles.take(need & ~deep)
-    x, y = shallow.points(layout.offsets)
-    keep(x, y, shallow.rank, levels)
-    x, y, rank, depth = _expand(layout, tiles.take(deep), levels)
-    keep(x, y, rank, levels - depth[None, :])
+    if levels >= coarsest:  # tiny n: every depth of the last levels may hold the coarsest level
+        deep = need & ((levels > coarsest) | (_bound(dens, box, need) * (scale * a0 * 5.0**levels) > 1.0))
+        shallow = tiles.take(need & ~deep)
+        x, y = shallow.points(layout.offsets)
+        keep(x, y, shallow.rank, levels)
+        x, y, rank, depth = _expand(layout, tiles.take(deep), levels)
+        keep(x, y, rank, levels - depth[None, :])
+    else:
+        # Each frontier tile is expanded only over the depths its density can select: a point at
+        # depth j (level levels - j) is considered iff 1/5 < I a <= 1, so with the density between
+        # lo and hi over the tile's box, j runs from ceil(log5(lo c)) to ceil(log5(hi c)) with
+        # c = scale a0 5^levels (clipped to 0..levels). Candidates are then about the kept points
+        # over the acceptance rate, wherever the image is dim, instead of the brightest pixel's count.
+        c = scale * a0 * 5.0**levels
+        hi = _bound(dens, box, need) * c
+        lo = _bound(dens, box, need, lower=True) * c
+        if True:  # bounds are rounded outwards so that floating error never drops a depth
+            jmax = np.clip(np.ceil(np.log(np.maximum(hi * (1 + 1e-9), 1e-300)) / math.log(5)), 0, levels).astype(int)
+            jmin = np.clip(np.ceil(np.log(np.maximum(lo * (1 - 1e-9), 1e-300)) / math.log(5)), 0, levels).astype(int)
+        jmin = np.minimum(jmin, jmax)
+        group = np.where(need, jmax * (levels + 1) + jmin, -1)
+        for g in np.unique(group[group >= 0]):
+            hi_j, lo_j = divmod(int(g), levels + 1)
+            part = tiles.take(group == g)
+            if hi_j == 0:
+                x, y = part.points(layout.offsets)
+                keep(x, y, part.rank, levels)
+            else:
+                x, y, rank, depth = _expand(layout, part, hi_j, from_depth=lo_j)
+                keep(x, y, rank, levels - depth[None, :])
     return np.column_stack([np.concatenate([v.ravel() for v in out_x]),
                             np.concatenate([v.ravel() for v in out_y])])
 
 
-def _bound(dens, box, need):
+def _bound(dens, box, need, lower=False):
+    """Upper (or, with ``lower``, lower) bounds of the density over the boxes where ``need``; a
+    density without ``lower_bound`` gets 0 (every coarser depth is then expanded)."""
     lx, ly, hx, hy = box
     out = np.zeros(len(lx))
+    if lower and not hasattr(dens, "lower_bound"):
+        return out
     if need.any():
-        out[need] = dens.upper_bound(np.clip(lx[need], 0, 1), np.clip(ly[need], 0, 1),
+        out[need] = (dens.lower_bound if lower else dens.upper_bound)(np.clip(lx[need], 0, 1), np.clip(ly[need], 0, 1),
                                      np.clip(hx[need], 0, 1), np.clip(hy[need], 0, 1))
     return out
 
