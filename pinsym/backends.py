@@ -101,15 +101,25 @@ class ExactBackend:
         return tuple(a.astype(np.int64 if fits else object) for a in arrays)
 
     def cross_sign(self, ax, ay, bx, by) -> np.ndarray:
-        """Exact sign of ax*by - ay*bx, elementwise: float filter, exact integers where unsure."""
-        fx, fy, gx, gy = (np.asarray(v, dtype=np.float64) for v in (ax, ay, bx, by))
-        approx = fx * gy - fy * gx
-        bound = (np.abs(fx * gy) + np.abs(fy * gx)) * 2.0**-50 + 4.0 * 2.0**-1074
-        out = np.sign(approx).astype(np.int64)
-        unsure = np.abs(approx) <= bound
+        """Exact sign of ax*by - ay*bx, elementwise: float filter, exact integers where unsure.
+
+        The filter is unsure wherever it overflows (a product past 1e308 gives inf or nan, an
+        integer past 1e308 has no float): those signs are computed exactly too.
+        """
+        try:
+            fx, fy, gx, gy = (np.asarray(v, dtype=np.float64) for v in (ax, ay, bx, by))
+        except OverflowError:
+            shape = np.broadcast_shapes(*(np.shape(v) for v in (ax, ay, bx, by)))
+            out, unsure = np.zeros(shape, dtype=np.int64), np.ones(shape, dtype=bool)
+        else:
+            with np.errstate(over="ignore", invalid="ignore"):
+                approx = fx * gy - fy * gx
+                bound = (np.abs(fx * gy) + np.abs(fy * gx)) * 2.0**-50 + 4.0 * 2.0**-1074
+                unsure = ~(np.abs(approx) > bound)  # nan compares false: unsure
+            out = np.where(unsure, 0, np.sign(approx)).astype(np.int64)
         if unsure.any():
             idx = np.nonzero(unsure)
-            e = [np.broadcast_to(np.asarray(v), approx.shape)[idx].tolist() for v in (ax, ay, bx, by)]
+            e = [np.broadcast_to(np.asarray(v), out.shape)[idx].tolist() for v in (ax, ay, bx, by)]
             exact = [int(a) * int(d) - int(b) * int(c) for a, b, c, d in zip(*e)]
             out[idx] = [(x > 0) - (x < 0) for x in exact]
         return out
@@ -191,14 +201,30 @@ class PrecisionError(ArithmeticError):
 
 
 class FloatBackend:
-    """float64 coordinates; points and rays are keyed by rounding at ``tolerance``."""
+    """float64 coordinates; points and rays are keyed by rounding at ``tolerance``.
+
+    It refuses (PrecisionError) wherever its keys cannot be trusted: when the tolerance is not far
+    below the tiles (distinct points of a pinwheel tiling are at least 2/sqrt5 short legs apart, so
+    coarser keys merge them) and when the float spacing at the coordinates is not far below the
+    tolerance (keys then split points by rounding noise).
+    """
+
+    MARGIN = 16  # the factor by which both the tiles and the float noise must clear the tolerance
 
     def __init__(self, tolerance: float = 1e-9):
         self.tolerance = tolerance
         self.name = f"float64(tol={tolerance:g})"
 
+    def _check_scale(self, corners: np.ndarray) -> np.ndarray:
+        if len(corners):
+            leg = float(np.hypot(*(corners[:, 1] - corners[:, 0]).T).min())
+            if not leg > self.MARGIN * self.tolerance:
+                raise PrecisionError(f"tiles with short legs of {leg:.3g} cannot be keyed at tolerance "
+                                     f"{self.tolerance:g}: distinct points would merge")
+        return corners
+
     def encode(self, corners):
-        return np.array([[[float(Fraction(x)) for x in p] for p in t] for t in corners]), 1
+        return self._check_scale(np.array([[[float(Fraction(x)) for x in p] for p in t] for t in corners])), 1
 
     def subdivide(self, corners: np.ndarray, den: int):
         a = corners[:, 0]
@@ -206,7 +232,7 @@ class FloatBackend:
         l = corners[:, 2] - a
         w = np.array([[[float(u), float(v)] for u, v in c.weights] for c in CHILDREN])
         child = a[:, None, None, :] + w[None, :, :, 0:1] * s[:, None, None, :] + w[None, :, :, 1:2] * l[:, None, None, :]
-        return child.reshape(-1, 3, 2), den
+        return self._check_scale(child.reshape(-1, 3, 2)), den
 
     def midpoint(self, a, c):
         return (a + c) / 2
@@ -225,11 +251,12 @@ class FloatBackend:
         return np.where(np.abs(cross) <= self.tolerance * np.hypot(ax, ay), 0, np.sign(cross)).astype(np.int64)
 
     def point_ids(self, points: np.ndarray) -> np.ndarray:
-        scaled = np.round(points / self.tolerance)
-        if scaled.size and not np.abs(scaled).max() < _INT64_SAFE // 2:  # also catches inf and nan
-            raise PrecisionError(f"float keys overflow: coordinates up to {np.abs(points).max():.3g} "
-                                 f"cannot be keyed at tolerance {self.tolerance:g}")
-        return _unique_ids(scaled.astype(np.int64))
+        if points.size:
+            largest = float(np.abs(points).max())
+            if not np.spacing(largest) * self.MARGIN < self.tolerance:  # also catches inf and nan
+                raise PrecisionError(f"coordinates up to {largest:.3g} carry float noise of "
+                                     f"{np.spacing(largest):.2g}: too coarse for keys at tolerance {self.tolerance:g}")
+        return _unique_ids(np.round(points / self.tolerance).astype(np.int64))
 
     def ray_ids(self, vectors: np.ndarray) -> np.ndarray:
         angle = np.arctan2(vectors[:, 1], vectors[:, 0])

@@ -225,8 +225,8 @@ def meets(backend, corners, den, window: Window) -> np.ndarray:
         p, q = c[:, k], c[:, (k + 1) % 3]
         e = q - p
         out = np.ones(len(c), dtype=bool)
-        for x, y in poly:
-            out &= backend.cross_sign(e[:, 0], e[:, 1], x - p[:, 0], y - p[:, 1]) * chir < 0
+        for x, y in poly:  # array on the left: a QQ<sqrt5> scalar minus an object array fails
+            out &= backend.cross_sign(e[:, 0], e[:, 1], p[:, 0] - x, p[:, 1] - y) * chir > 0
         hit &= ~out
     return hit
 
