@@ -77,17 +77,28 @@ def _rss() -> int:
 
 
 def _baseline() -> int:
-    """The resident set after handing free heap pages back to the system (glibc), so that a peak
-    measured from here counts only what the call itself needs."""
+    """The resident set after handing free heap pages back to the system (glibc) and resetting the
+    peak mark (a forked child inherits its parent's), so that a peak measured from here counts only
+    what the call itself needs."""
     try:
         ctypes.CDLL("libc.so.6").malloc_trim(0)
     except (OSError, AttributeError):
+        pass
+    try:
+        with open("/proc/self/clear_refs", "w") as f:
+            f.write("5")
+    except OSError:
         pass
     return _rss()
 
 
 def _peak_since(start_rss: int) -> int:
-    return max(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 - start_rss, 0)
+    try:
+        with open("/proc/self/status") as f:
+            peak = next(int(line.split()[1]) * 1024 for line in f if line.startswith("VmHWM:"))
+    except (OSError, StopIteration):
+        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+    return max(peak - start_rss, 0)
 
 
 def _child(queue, function, args):
