@@ -53,7 +53,19 @@ def _unique_ids(keys: np.ndarray) -> np.ndarray:
         if int(span[0]) * int(span[1]) < _INT64_SAFE:
             flat = (keys[:, 0] - lo[0]) * span[1] + (keys[:, 1] - lo[1])
             return np.unique(flat, return_inverse=True)[1].ravel()
-        return np.unique(keys, axis=0, return_inverse=True)[1].ravel()
+        # Rows in lexicographic order (what np.unique(axis=0) numbers by, but an int64 lexsort is
+        # about 5x faster than its sort of row records).
+        order = np.lexsort((keys[:, 1], keys[:, 0]))
+        ordered = keys[order]
+        new_row = np.empty(len(keys), dtype=bool)
+        new_row[0] = True
+        new_row[1:] = np.any(ordered[1:] != ordered[:-1], axis=1)
+        ids = np.empty(len(keys), dtype=np.int64)
+        ids[order] = np.cumsum(new_row) - 1
+        return ids
+    shifted = _fit(keys - keys.min(axis=0))  # a deep window spans little: int64 after a shift
+    if shifted.dtype != object:
+        return _unique_ids(shifted)
     table: dict = {}
     return np.fromiter((table.setdefault((a, b), len(table)) for a, b in keys.tolist()),
                        dtype=np.int64, count=len(keys))
