@@ -7,13 +7,14 @@ its peak memory is its own (peak resident set minus the resident set at the fork
 compared with the exact run of the same patch, tile by tile:
 
 - *merged* vertices: exact points that share a float key with another exact point;
-- *split* vertices: extra keys an exact point was broken into;
+- *split* vertices: extra keys an exact point was broken into (for a run the float backend
+  refused with PrecisionError, both count what plain rounding at its tolerance would have done);
 - *wrong strings*: tiles whose string (or completeness) differs from the exact one;
 - *outside table*: distinct strings read that are not among the 108 configurations;
 - *status*: ``agrees``, ``loud`` (GeometryError or PrecisionError: the run refused) or ``SILENT``
   (finished without an error but got something wrong: a bug).
 
-The far-from-origin experiment does the same with the seed translated by (t, t), t = 10^6, 10^9.
+The far-from-origin experiment does the same with the seed translated by (t, t), t = 10^6, 10^9, 10^15.
 
 >>> row = measure(3, "exact")
 >>> row["tiles"], row["status"]
@@ -41,7 +42,7 @@ from .reader import GeometryError, read_patch
 __all__ = ["machine", "measured", "measure", "accuracy_vs_time", "far_from_origin", "markdown", "plot", "bench_command"]
 
 DEFAULT_TOLERANCES = (1e-6, 1e-9, 1e-12)
-DEFAULT_OFFSETS = (10**6, 10**9)
+DEFAULT_OFFSETS = (10**6, 10**9, 10**15)
 _GROWTH = 5  # a depth step multiplies the tiles, and about the time, by 5
 
 
@@ -134,22 +135,32 @@ def _run(depth: int, name: str, tolerance: float | None, offset: int) -> dict:
     """Build and read one patch (timed, peak memory), then key its points for the comparison."""
     start_rss = _baseline()
     start = time.perf_counter()
-    error = None
-    patch = build_patch(depth, seed=_seed(offset), backend=_backend(name, tolerance))
+    patch = reading = error = None
     try:
+        patch = build_patch(depth, seed=_seed(offset), backend=_backend(name, tolerance))
         reading = read_patch(patch)
     except (GeometryError, PrecisionError) as exc:
-        reading, error = None, f"{type(exc).__name__}: {exc}"
+        error = f"{type(exc).__name__}: {exc}"
     seconds = time.perf_counter() - start
     peak = _peak_since(start_rss)
-    try:
-        points = patch.backend.point_ids(patch.points().reshape(-1, 2))
-    except PrecisionError as exc:
-        points, error = None, error or f"PrecisionError: {exc}"
-    out = {"tiles": patch.size, "seconds": seconds, "peak_bytes": peak, "error": error, "points": points}
+    out = {"tiles": 5**depth if patch is None else patch.size, "seconds": seconds, "peak_bytes": peak,
+           "error": error, "points": None}
+    if patch is not None:
+        flat = patch.points().reshape(-1, 2)
+        try:
+            out["points"] = patch.backend.point_ids(flat)
+        except PrecisionError:  # count what the refused keys would have got wrong
+            out["points"] = _unguarded_ids(flat, tolerance)
     if reading is not None:
         out["string_ids"], out["names"] = reading.string_ids, reading.names
     return out
+
+
+def _unguarded_ids(points: np.ndarray, tolerance: float) -> np.ndarray:
+    """Point ids by plain rounding at ``tolerance``, as a float backend without its checks would key
+    them (clipped where the keys would overflow)."""
+    keys = np.clip(np.nan_to_num(np.round(points / tolerance)), -(2.0**62), 2.0**62)
+    return np.unique(keys, axis=0, return_inverse=True)[1].ravel()
 
 
 def _forked(*args) -> dict:
