@@ -123,8 +123,8 @@ def figure2(results: dict, n: int, path, *, crop: float = 0.5) -> None:
         ax.set_xlabel("radius |k|", fontsize=8)
         ax.tick_params(labelsize=7)
         ax.set_title(f"radial profile: low band {res['low_band']:.3f}, peak {res['peak']:.2f} at "
-                     f"r={res['peak_radius']}, Gauss MSE {res['gaussian_ratio']:.3g}x below random",
-                     fontsize=8)
+                     f"r={res['peak_radius']}\nGaussian MSE {res['gaussian_ratio']:.3g}x below uniform random",
+                     fontsize=8.5)
         if i == 0:
             ax.legend(fontsize=7, loc="upper left")
     fig.suptitle(f"Pinwheel placements, N = {n} in the unit square", fontsize=13)

@@ -113,7 +113,8 @@ class TestUnbiased:
 
     def test_density_count_is_n_in_expectation_with_a_callable(self, chir):
         f = lambda p: np.exp(-((p - 0.5) ** 2).sum(1) / 0.05)  # noqa: E731
-        counts = [len(sample(400, density=f, seed=s, table=chir, placement="centroid")) for s in range(100)]
+        dens = sampler._density.as_density(f)  # the 256^2 grid of evaluations once, not per sample
+        counts = [len(sample(400, density=dens, seed=s, table=chir, placement="centroid")) for s in range(100)]
         self._check(counts, 400)
 
 
