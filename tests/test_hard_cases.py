@@ -268,3 +268,41 @@ def test_exact_keys_partition_like_the_reference_far_away():
     b = there.backend.point_ids(there.points().reshape(-1, 2))
     pairs = len(np.unique(a * (int(b.max()) + 1) + b))
     assert pairs == len(np.unique(a)) == len(np.unique(b))
+
+
+def _all_distinct(points: np.ndarray) -> bool:
+    order = np.lexsort((points[:, 1], points[:, 0]))
+    ordered = points[order]
+    return not np.any(np.all(ordered[1:] == ordered[:-1], axis=1))
+
+
+class TestSampler:
+    """The table-driven sampler at the extremes: 10^7 points, densities spanning 10^6 : 1."""
+
+    @pytest.fixture(scope="class")
+    @classmethod
+    def sample(cls):
+        return pytest.importorskip("pinsym.sampler").sample
+
+    def test_ten_million_points_are_finite_inside_and_distinct(self, sample):
+        points = sample(10**7, seed=2)
+        assert points.shape == (10**7, 2)
+        assert np.isfinite(points).all() and ((points >= 0) & (points < 1)).all()
+        assert _all_distinct(points)
+
+    def test_a_density_spanning_a_million_to_one(self, sample):
+        """Density 10^(6x): the densest tenth holds (1 - 10^-0.6) = 74.9% of the points, the
+        sparsest 30% about 6.2e-5 of them (62 of 10^6); every point finite, inside, distinct."""
+        points = sample(10**6, seed=1, density=lambda p: 10.0 ** (6 * p[:, 0]))
+        n = len(points)
+        assert np.isfinite(points).all() and ((points >= 0) & (points < 1)).all()
+        assert _all_distinct(points)
+        assert abs((points[:, 0] > 0.9).sum() / n - (1 - 10**-0.6)) < 0.005
+        assert 20 < (points[:, 0] < 0.3).sum() < 120
+
+    @pytest.mark.parametrize("side", [1e-2, 1e-4])
+    def test_tiny_windows_keep_their_points_inside(self, sample, side):
+        x0, y0 = 0.3141, 0.2718
+        points = sample(10**4, seed=5, window=(x0, y0, x0 + side, y0 + side))
+        assert len(points) == 10**4 and _all_distinct(points)
+        assert ((points >= (x0, y0)) & (points < (x0 + side, y0 + side))).all()
