@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import ctypes
 import multiprocessing
+import os
 import platform
 import resource
 import subprocess
@@ -55,7 +56,7 @@ def machine() -> str:
                 model = line.split(":", 1)[1].strip()
     except (OSError, subprocess.SubprocessError):
         pass
-    cores = len(__import__("os").sched_getaffinity(0))
+    cores = len(os.sched_getaffinity(0))
     return (f"{model}, {cores} cores, {platform.system()} {platform.release()}, "
             f"{platform.python_implementation()} {platform.python_version()}, numpy {np.__version__}")
 
