@@ -34,6 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .atomic import write_text
 from .backends import FloatBackend, PrecisionError, get_backend
 from .closure import closure
 from .patches import SEEDS, build_patch
@@ -383,8 +384,33 @@ def bench_command(budget: float = 60.0, tolerances=DEFAULT_TOLERANCES, offsets=D
     print(text)
     written = plot(rows, far, plot_path, where) if plot_path else None
     if markdown_path:
-        Path(markdown_path).write_text(text)
+        write_text(markdown_path, text)
     silent = sum(r["status"] == "SILENT" for r in rows + far)
     print(f"{len(rows) + len(far)} runs in {time.perf_counter() - start:.0f} s; {silent} silent failures"
           + (f"; plot {written}" if written else ""))
     return {"machine": where, "rows": rows, "far": far, "markdown": text, "plot": written}
+
+
+def add_arguments(parser) -> None:
+    """The flags of ``pinsym bench`` and of ``benchmarks/accuracy_vs_time.py`` (one definition)."""
+    parser.add_argument("--budget", type=float, default=60.0, help="seconds per backend (default 60)")
+    parser.add_argument("--tolerances", type=float, nargs="+", default=list(DEFAULT_TOLERANCES))
+    parser.add_argument("--offsets", type=float, nargs="*", default=[float(t) for t in DEFAULT_OFFSETS],
+                        help="translations for the far-from-origin experiment (none: skip it)")
+    parser.add_argument("--backends", nargs="+", default=["exact", "sympy", "float64"],
+                        choices=["exact", "sympy", "float64"])
+    parser.add_argument("--max-depth", type=int, default=12)
+    parser.add_argument("--far-depth", type=int, default=7, help="deepest far-from-origin patch (default 7)")
+    parser.add_argument("--plot", default="docs/img/accuracy_vs_time.png", help="PNG path ('' for none)")
+    parser.add_argument("--markdown", default=None, help="also write the table to this file")
+
+
+def run(args) -> int:
+    """Run ``bench_command`` from parsed flags; exit status 1 if any float run failed silently."""
+    if args.budget <= 0:
+        raise ValueError(f"--budget must be positive, got {args.budget}")
+    result = bench_command(budget=args.budget, tolerances=tuple(args.tolerances),
+                           offsets=tuple(int(t) for t in args.offsets), backends=tuple(args.backends),
+                           max_depth=args.max_depth, far_depth=args.far_depth, plot_path=args.plot or None,
+                           markdown_path=args.markdown)
+    return 1 if any(r["status"] == "SILENT" for r in result["rows"] + result["far"]) else 0

@@ -242,6 +242,12 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("-o", "--output", help="figure file: .png, .svg or .pdf")
     p.set_defaults(run=_cmd_spectrum)
 
+    from .bench import add_arguments as bench_arguments, run as run_bench
+
+    p = sub.add_parser("bench", help="accuracy against time: every number backend on the same patches")
+    bench_arguments(p)
+    p.set_defaults(run=run_bench)
+
     p = sub.add_parser("check-table", help="check a configuration table file; exit 2 naming its first problem")
     p.add_argument("file", help="configurations.json, or the directory holding it")
     p.set_defaults(run=_cmd_check_table)
