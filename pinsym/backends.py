@@ -25,7 +25,7 @@ import numpy as np
 from . import field
 from .tiles import CHILDREN
 
-__all__ = ["ExactBackend", "SympyBackend", "FloatBackend", "PrecisionError", "get_backend", "BACKENDS"]
+__all__ = ["LoudFailure", "ExactBackend", "SympyBackend", "FloatBackend", "PrecisionError", "get_backend", "BACKENDS"]
 
 _INT64_SAFE = 2**62
 # Child corner = 5A + a*(B - A) + b*(C - A)/2, all over 5: integer weights (a, b) = (5u, 10v).
@@ -208,7 +208,11 @@ class SympyBackend:
         return np.vectorize(field.to_float, otypes=[np.float64])(corners) / den
 
 
-class PrecisionError(ArithmeticError):
+class LoudFailure(Exception):
+    """A computation that refused to answer rather than answer wrongly (see GeometryError too)."""
+
+
+class PrecisionError(LoudFailure, ArithmeticError):
     """A float backend cannot key the patch at its tolerance: it refuses rather than guess."""
 
 

@@ -35,11 +35,11 @@ from pathlib import Path
 import numpy as np
 
 from .atomic import write_text
-from .backends import FloatBackend, PrecisionError, get_backend
+from .backends import FloatBackend, LoudFailure, PrecisionError, get_backend
 from .closure import closure
 from .patches import SEEDS, build_patch
 from .progress import progress
-from .reader import GeometryError, read_patch
+from .reader import read_patch
 
 __all__ = ["machine", "measured", "measure", "accuracy_vs_time", "far_from_origin", "markdown", "plot", "bench_command"]
 
@@ -141,7 +141,7 @@ def _run(depth: int, name: str, tolerance: float | None, offset: int) -> dict:
     try:
         patch = build_patch(depth, seed=_seed(offset), backend=_backend(name, tolerance))
         reading = read_patch(patch)
-    except (GeometryError, PrecisionError) as exc:
+    except LoudFailure as exc:
         error = f"{type(exc).__name__}: {exc}"
     seconds = time.perf_counter() - start
     peak = _peak_since(start_rss)

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .backends import LoudFailure
 from .tiles import ANGLES, FULL_TURN, POINTS
 
 __all__ = ["GeometryError", "Incidences", "Reading", "incidences", "read_patch", "read_strings", "string_counts"]
@@ -33,7 +34,7 @@ _LETTERS = "ABCDabcd"
 _MAX_LIST = 16  # longest list the walk follows before declaring the geometry broken
 
 
-class GeometryError(RuntimeError):
+class GeometryError(LoudFailure, RuntimeError):
     """The patch contradicts a fact the reader relies on (wedges not closing into 360 degrees)."""
 
 

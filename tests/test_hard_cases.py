@@ -13,13 +13,13 @@ import numpy as np
 import pytest
 
 from pinsym import field
-from pinsym.backends import FloatBackend, PrecisionError
+from pinsym.backends import FloatBackend, LoudFailure, PrecisionError
 from pinsym.patches import SEEDS, Window, build_patch
-from pinsym.reader import GeometryError, read_patch, read_strings, string_counts
+from pinsym.reader import read_patch, read_strings, string_counts
 from pinsym.strings import mirror_string
 
 TABLE = Path(__file__).resolve().parents[1] / "tables" / "configurations.json"
-LOUD = (GeometryError, PrecisionError)
+LOUD = LoudFailure
 TOLERANCES = (1e-6, 1e-9, 1e-12, 1e-15)
 SHALLOW = 5
 
