@@ -113,7 +113,7 @@ class Reading:
     """Everything read off a patch: the wedges, each list's rows in reading order, the strings."""
 
     incidences: Incidences
-    walks: np.ndarray  # (4n, _MAX_LIST) rows met after the own wedge, in reading order; -1 pads
+    walks: np.ndarray  # (4n, k) rows met after the own wedge, in reading order; -1 pads
     tile_complete: np.ndarray  # bool per tile
     string_ids: np.ndarray  # per tile, index into ``names``; -1 where incomplete
     names: list[str]
@@ -136,10 +136,10 @@ def read_patch(patch) -> Reading:
     tile_complete = inc.complete.reshape(-1, 4).all(axis=1)
     # Each list as base-9 digits (letter + 1), walked until it closes on its own wedge.
     code = inc.letter.astype(np.int64) + 1
-    walks = np.full((4 * n, _MAX_LIST), -1, dtype=np.int64)
+    steps = []  # column k: the row met k + 1 steps after the own wedge, -1 once the list has closed
     cur = rows.copy()
     running = np.repeat(tile_complete, 4)
-    for k in range(_MAX_LIST):
+    for _ in range(_MAX_LIST):
         safe = np.maximum(cur, 0)
         cur = np.where(running, np.where(forwards, nxt[safe], prev[safe]), cur)
         if np.any(running & (cur < 0)):
@@ -148,10 +148,11 @@ def read_patch(patch) -> Reading:
         running &= cur != rows
         if not running.any():
             break
-        walks[running, k] = cur[running]
+        steps.append(np.where(running, cur, -1))
         code = np.where(running, code * 9 + inc.letter[cur] + 1, code)
     else:
         raise GeometryError(f"a point has more than {_MAX_LIST} tiles")
+    walks = np.stack(steps, axis=1) if steps else np.full((4 * n, 1), -1, dtype=np.int64)
     string_ids = np.full(n, -1, dtype=np.int64)
     unique, inverse = np.unique(code.reshape(-1, 4)[tile_complete], axis=0, return_inverse=True)
     string_ids[tile_complete] = inverse.ravel()
