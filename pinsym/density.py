@@ -102,8 +102,9 @@ class GridDensity:
     def values(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """The density at points ``(x, y)`` (arrays of any one shape; outside the square: clamped)."""
         h, w = self.grid.shape
-        col = np.clip(x * w, 0, w - 1).astype(np.intp)
-        row = np.clip((1.0 - y) * h, 0, h - 1).astype(np.intp)
+        # np.minimum(np.maximum(.)) is np.clip (NaN included), without its dispatch cost
+        col = np.minimum(np.maximum(x * w, 0), w - 1).astype(np.intp)
+        row = np.minimum(np.maximum((1.0 - y) * h, 0), h - 1).astype(np.intp)
         return self.grid[row, col]
 
     def upper_bound(self, lx, ly, hx, hy) -> np.ndarray:

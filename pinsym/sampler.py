@@ -445,10 +445,8 @@ def _uniform(layout: _Layout, n: int, window, rng) -> np.ndarray:
     levels = min(EXPAND_LEVELS, height)
     tiles = _descend(layout, tiles, height - levels, window)
     tiles = tiles.take(np.argsort(tiles.rank, kind="stable"))
-    x, y, _, _ = _expand(layout, tiles, levels, only_depth=levels)
     # Leaf rank = (subtree digits + tile rank) / 5**levels: columns first, then tiles by rank.
-    x, y = x.T.ravel(), y.T.ravel()
-    inside = _in_window(x, y, window)
+    x, y, inside = _leaves_by_rank(layout, tiles, levels, window)
     surplus = int(inside.sum()) - n
     if surplus > 0:
         idx = np.flatnonzero(inside)
@@ -463,7 +461,40 @@ def _uniform(layout: _Layout, n: int, window, rng) -> np.ndarray:
         x[add], y[add] = _reflect(x[add], x0, x1), _reflect(y[add], y0, y1)
         inside[add] = True
     keep = np.flatnonzero(inside)
-    return np.column_stack([x[keep], y[keep]])
+    out = np.empty((len(keep), 2))
+    np.take(x, keep, out=out[:, 0])
+    np.take(y, keep, out=out[:, 1])
+    return out
+
+
+def _leaves_by_rank(layout, tiles, levels, window):
+    """The depth-``levels`` descendants of ``tiles`` (sorted by rank) as flat ``x, y`` in leaf-rank
+    order (subtree column first, then tile), and whether each is in the window.
+
+    The same arithmetic as ``_expand(..., only_depth=levels)`` then ``.T.ravel()``, computed straight
+    in that order from a column-major copy of the descendant table, in cache-sized chunks."""
+    tab = layout.tables.get(("leaves", levels))
+    if tab is None:
+        qx, qy, _, depth = layout.descendants(levels)
+        cols = np.flatnonzero(depth == levels)
+        tab = layout.tables[("leaves", levels)] = (np.ascontiguousarray(qx[:, cols].T),
+                                                   np.ascontiguousarray(qy[:, cols].T))
+    qxt, qyt = tab
+    s, m = qxt.shape[0], len(tiles)
+    x = np.empty((s, m))
+    y = np.empty((s, m))
+    inside = np.empty((s, m), dtype=bool)
+    x0, y0, x1, y1 = window
+    a, b, c, d, e, f, cfg = tiles.a, tiles.b, tiles.c, tiles.d, tiles.e, tiles.f, tiles.cfg
+    step = max(1, FRONTIER_CHUNK // max(m, 1))
+    for r in range(0, s, step):
+        gx, gy = qxt[r : r + step][:, cfg], qyt[r : r + step][:, cfg]
+        xr = x[r : r + step]
+        yr = y[r : r + step]
+        np.add(a * gx + b * gy, e, out=xr)
+        np.add(c * gx + d * gy, f, out=yr)
+        inside[r : r + step] = (xr >= x0) & (xr < x1) & (yr >= y0) & (yr < y1)
+    return x.ravel(), y.ravel(), inside.ravel()
 
 
 def _reflect(v, lo, hi):
@@ -531,30 +562,91 @@ def _adaptive(layout: _Layout, dens, scale: float, window, rng) -> np.ndarray:
         x, y, rank, depth = _expand(layout, tiles.take(deep), levels)
         keep(x, y, rank, levels - depth[None, :])
     else:
-        # Each frontier tile is expanded only over the depths its density can select: a point at
-        # depth j (level levels - j) is considered iff 1/5 < I a <= 1, so with the density between
-        # lo and hi over the tile's box, j runs from ceil(log5(lo c)) to ceil(log5(hi c)) with
-        # c = scale a0 5^levels (clipped to 0..levels). Candidates are then about the kept points
-        # over the acceptance rate, wherever the image is dim, instead of the brightest pixel's count.
         c = scale * a0 * 5.0**levels
         hi = _bound(dens, box, need) * c
         lo = _bound(dens, box, need, lower=True) * c
-        if True:  # bounds are rounded outwards so that floating error never drops a depth
-            jmax = np.clip(np.ceil(np.log(np.maximum(hi * (1 + 1e-9), 1e-300)) / math.log(5)), 0, levels).astype(int)
-            jmin = np.clip(np.ceil(np.log(np.maximum(lo * (1 - 1e-9), 1e-300)) / math.log(5)), 0, levels).astype(int)
-        jmin = np.minimum(jmin, jmax)
-        group = np.where(need, jmax * (levels + 1) + jmin, -1)
-        for g in np.unique(group[group >= 0]):
-            hi_j, lo_j = divmod(int(g), levels + 1)
-            part = tiles.take(group == g)
-            if hi_j == 0:
-                x, y = part.points(layout.offsets)
-                keep(x, y, part.rank, levels)
-            else:
-                x, y, rank, depth = _expand(layout, part, hi_j, from_depth=lo_j)
-                keep(x, y, rank, levels - depth[None, :])
+        fx, fy = _frontier(layout, tiles, need, lo, hi, levels, scale * a0, dens, window)
+        out_x.append(fx)
+        out_y.append(fy)
     return np.column_stack([np.concatenate([v.ravel() for v in out_x]),
                             np.concatenate([v.ravel() for v in out_y])])
+
+
+FRONTIER_CHUNK = 1 << 16  # candidates per vectorised pass: temporaries stay in cache
+
+
+def _frontier(layout, tiles, need, lo, hi, levels, k, dens, window):
+    """The kept points below the frontier tiles ``need`` (levels ``levels..0`` beneath them).
+
+    ``lo, hi``: bounds of ``I a_levels`` over each tile's box, so ``I a_h`` at a point of depth
+    ``j = levels - h`` lies in ``[lo, hi] 5**-j``. A point at depth j is considered iff
+    ``1/5 < I a_h <= 1`` and kept iff its rank is below ``I a_h``. Two facts cut the candidates to
+    those that can be kept:
+
+    * depths: j runs only from ``ceil(log5 lo)`` to ``ceil(log5 hi)`` (clipped to 0..levels);
+    * ranks: in a tile's depth-j block (``descendants``), the subtree keys are exactly
+      ``i / 5**j`` for columns ``i = 0, 1, ...`` in rank order (each level's digits are a
+      permutation of 0..4), and a rank is at least its key; so only columns ``i < hi`` can be
+      kept, and each tile takes the first ``min(5**j, floor(hi) + 1)`` columns of each block.
+
+    Both are rounded outwards, so floating error never drops a candidate; the kept points then
+    get exactly the test, in exactly the order, of expanding every depth and column (what
+    ``_expand`` does), tile by tile in the order of the groups ``(jmax, jmin)``. The candidates
+    are a ragged list of (tile, depth block) runs, evaluated in chunks of ``FRONTIER_CHUNK``.
+    """
+    qx, qy, key, depth = layout.descendants(levels)
+    S = qx.shape[1]
+    qxf, qyf, keyf = qx.ravel(), qy.ravel(), key.ravel()
+    jj = np.arange(levels + 1)
+    block = np.searchsorted(depth, jj)  # first column of each depth block
+    size = 5**jj
+    log5 = math.log(5)
+    jmax = np.clip(np.ceil(np.log(np.maximum(hi * (1 + 1e-9), 1e-300)) / log5), 0, levels).astype(np.int64)
+    jmin = np.clip(np.ceil(np.log(np.maximum(lo * (1 - 1e-9), 1e-300)) / log5), 0, levels).astype(np.int64)
+    jmin = np.minimum(jmin, jmax)
+    idx = np.flatnonzero(need)
+    # the old loop's order: groups by (jmax, jmin) ascending, tiles in their order within a group
+    idx = idx[np.argsort((jmax * (levels + 1) + jmin)[idx], kind="stable")]
+    jmin, jmax = jmin[idx], jmax[idx]
+    cols = np.floor(np.minimum(hi[idx], float(size[-1])) * (1 + 1e-9)).astype(np.int64) + 1
+    # runs: tile-major, then depth; zero-length runs for depths outside [jmin, jmax]
+    run_len = np.where((jj >= jmin[:, None]) & (jj <= jmax[:, None]), np.minimum(size, cols[:, None]), 0).ravel()
+    run_base = (tiles.cfg[idx][:, None] * S + block[None, :]).ravel()
+    run_tile = np.repeat(idx, levels + 1)
+    run_j = np.tile(jj, len(idx))
+    keep = run_len > 0
+    run_len, run_base, run_tile, run_j = run_len[keep], run_base[keep], run_tile[keep], run_j[keep]
+    pw = 0.2 ** jj  # as _expand: rank = key + tile rank * 0.2**depth
+    p5 = 5.0 ** (levels - jj)  # and I a_h = value * k * 5.0**h
+    params = np.stack([tiles.a[run_tile], tiles.b[run_tile], tiles.c[run_tile], tiles.d[run_tile],
+                       tiles.e[run_tile], tiles.f[run_tile], tiles.rank[run_tile] * pw[run_j], p5[run_j]])
+    ends = np.cumsum(run_len)
+    starts = ends - run_len
+    shift = run_base - starts  # table index = candidate number + shift of its run
+    x0, y0, x1, y1 = window
+    xs, ys = [], []
+    r0 = 0
+    while r0 < len(run_len):
+        r1 = int(np.searchsorted(ends, starts[r0] + FRONTIER_CHUNK, side="right"))
+        r1 = max(r1, r0 + 1)
+        lens = run_len[r0:r1]
+        first = int(starts[r0])
+        t = np.arange(first, int(ends[r1 - 1]))
+        t += np.repeat(shift[r0:r1], lens)
+        a, b, c, d, e, f, rr, p = np.repeat(params[:, r0:r1], lens, axis=1)
+        gx, gy = qxf[t], qyf[t]
+        x = a * gx + b * gy + e
+        y = c * gx + d * gy + f
+        rank = keyf[t] + rr
+        inside = (x >= x0) & (x < x1) & (y >= y0) & (y < y1)
+        v = dens.values(x, y) * k * p
+        sel = inside & (v <= 1.0) & (v > 0.2) & (rank < v)
+        xs.append(x[sel])
+        ys.append(y[sel])
+        r0 = r1
+    if not xs:
+        return np.empty(0), np.empty(0)
+    return np.concatenate(xs), np.concatenate(ys)
 
 
 def _bound(dens, box, need, lower=False):
