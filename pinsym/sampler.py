@@ -283,6 +283,25 @@ class _Layout:
         return self.tables[levels]
 
 
+    def descendant_paths(self, levels: int):
+        """For the depth-``levels`` columns of ``descendants(levels)`` (in that order), the child
+        slots from the tile down to each descendant, ``(c, s, levels)`` int8, and the descendant's
+        configuration ``(c, s)``: for tracing, not for sampling."""
+        key = ("paths", levels)
+        if key not in self.tables:
+            t = self.tiling
+            n = t.count
+            tiles = _Tiles(*(np.full(n, v, dtype=float) for v in (1.0, 0.0, 0.0, 1.0, 0.0, 0.0)),
+                           cfg=np.arange(n), rank=np.zeros(n), path=np.zeros((n, 0), dtype=np.int8))
+            for _ in range(levels):
+                tiles = tiles.children(self)
+            order = np.argsort(tiles.rank.reshape(n, -1), axis=1, kind="stable")  # as descendants()
+            path = np.take_along_axis(tiles.path.reshape(n, -1, levels), order[:, :, None], 1)
+            cfg = np.take_along_axis(tiles.cfg.reshape(n, -1), order, 1)
+            self.tables[key] = (path, cfg)
+        return self.tables[key]
+
+
 _LAYOUTS: "weakref.WeakKeyDictionary[Tiling, dict]" = weakref.WeakKeyDictionary()
 
 
@@ -319,13 +338,15 @@ class _Tiles:
     f: np.ndarray
     cfg: np.ndarray
     rank: np.ndarray
+    path: np.ndarray | None = None  # (tiles, depth) child slots from the root, only when tracing
 
     def __len__(self):
         return len(self.cfg)
 
     def take(self, index) -> "_Tiles":
         return _Tiles(*(v[index] for v in (self.a, self.b, self.c, self.d, self.e, self.f,
-                                            self.cfg, self.rank)))
+                                            self.cfg, self.rank)),
+                      path=None if self.path is None else self.path[index])
 
     def points(self, offsets):
         ox, oy = offsets[self.cfg, 0], offsets[self.cfg, 1]
@@ -349,6 +370,8 @@ class _Tiles:
             (c * O[:, 0] + d * O[:, 1] + self.f[:, None]).ravel(),
             t.children[self.cfg].ravel(),
             ((layout.digits[self.cfg] + self.rank[:, None]) * 0.2).ravel(),
+            path=None if self.path is None else np.column_stack(
+                [np.repeat(self.path, 5, axis=0), np.tile(np.arange(5, dtype=np.int8), len(self.cfg))]),
         )
 
 
@@ -431,7 +454,7 @@ def _expand(layout, tiles, levels, only_depth=None, from_depth=0):
     return x, y, rank, depth
 
 
-def _uniform(layout: _Layout, n: int, window, rng) -> np.ndarray:
+def _uniform(layout: _Layout, n: int, window, rng, trace=None, min_height=MIN_HEIGHT) -> np.ndarray:
     """Exactly ``n`` points of a realisation at intensity ``n`` per window area, in progressive order.
 
     The count of leaf points in the window has mean ``n`` and a spread of about ``0.5 n**(1/4)``
@@ -439,10 +462,16 @@ def _uniform(layout: _Layout, n: int, window, rng) -> np.ndarray:
     up at the border, where it belongs: surplus points nearest the border are dropped, or the
     points just outside it are reflected in; the interior stays an untouched pinwheel patch.
     Returns None if the realisation has too few points near the window (only for tiny ``n``).
+    ``trace`` (a dict) receives what ``_trace_uniform`` documents; it never changes the points.
     """
     x0, y0, x1, y1 = window
-    tiles, height = _draw_root(layout.tiling, rng, (x1 - x0) * (y1 - y0) / n, window, MIN_HEIGHT)
+    tiles, height = _draw_root(layout.tiling, rng, (x1 - x0) * (y1 - y0) / n, window, min_height)
     levels = min(EXPAND_LEVELS, height)
+    if trace is not None:
+        trace.clear()
+        trace.update(root_lin=np.array([[tiles.a[0], tiles.b[0]], [tiles.c[0], tiles.d[0]]]),
+                     root_off=np.array([tiles.e[0], tiles.f[0]]), root_cfg=int(tiles.cfg[0]), height=height)
+        tiles.path = np.zeros((1, 0), dtype=np.int8)
     tiles = _descend(layout, tiles, height - levels, window)
     tiles = tiles.take(np.argsort(tiles.rank, kind="stable"))
     # Leaf rank = (subtree digits + tile rank) / 5**levels: columns first, then tiles by rank.
@@ -464,6 +493,12 @@ def _uniform(layout: _Layout, n: int, window, rng) -> np.ndarray:
     out = np.empty((len(keep), 2))
     np.take(x, keep, out=out[:, 0])
     np.take(y, keep, out=out[:, 1])
+    if trace is not None:
+        col, tile = np.divmod(keep, len(tiles))  # leaf q is column q // tiles of tile q % tiles
+        sub_path, sub_cfg = layout.descendant_paths(levels)
+        trace.update(path=np.column_stack([tiles.path[tile], sub_path[tiles.cfg[tile], col]]),
+                     cfg=sub_cfg[tiles.cfg[tile], col], reflected=np.isin(keep, add) if surplus < 0
+                     else np.zeros(len(keep), dtype=bool))
     return out
 
 
@@ -755,6 +790,33 @@ def _as_tiling(table) -> Tiling:
     if isinstance(table, dict):
         return tiling_from_table(table)
     return load_tiling(table)
+
+
+def _trace_uniform(n, *, window=None, placement="optimized", seed=None, table=None,
+                   min_height=MIN_HEIGHT):
+    """Uniform sampling with each point's tile chain: for checking the float arithmetic.
+
+    Returns ``(points, trace)``; with the default ``min_height`` the points are exactly
+    ``sample(n, window=window, placement=placement, seed=seed, table=table)``. A larger
+    ``min_height`` draws the root supertile at least that many levels above the leaves (a deeper
+    chain of child maps; another realisation). ``trace`` holds the root tile as the sampler drew it
+    in floats (``root_lin`` 2 x 2, ``root_off``, ``root_cfg``, ``height``) and, per point, ``path``
+    (points, height) int8: the child slots from the root down to the point's tile (the leaf is
+    ``root o child_map[path[0]] o ... o child_map[path[-1]]``, its point that map applied to the
+    offset of configuration ``cfg``), ``cfg`` the leaf's configuration, and ``reflected``: points
+    reflected in across the window's border to make up the count (not tile points).
+    """
+    n = _check_n(n)
+    window = _check_window(window)
+    _check_placement(placement)
+    layout = _layout(_as_tiling(table), placement)
+    rng = np.random.default_rng(seed)
+    trace = {}
+    for _ in range(100):
+        pts = _uniform(layout, n, window, rng, trace=trace, min_height=min_height)
+        if pts is not None:
+            return pts, trace
+    raise ValueError(f"could not place {n} points in the window")
 
 
 def _uniform_exact(layout, n, window, rng) -> np.ndarray:
