@@ -63,19 +63,30 @@ def _block_bound(pyramid, op, shape, lx, ly, hx, hy) -> np.ndarray:
     r0 = np.clip(np.floor((1.0 - hy) * h), 0, h - 1).astype(np.int64)
     r1 = np.clip(np.floor((1.0 - ly) * h), 0, h - 1).astype(np.int64)
     span = np.maximum(c1 - c0, r1 - r0)
-    level = np.zeros(span.shape, dtype=np.int64)
-    nz = span > 0
-    level[nz] = np.floor(np.log2(span[nz])).astype(np.int64) + 1
-    level = np.minimum(level, len(pyramid) - 1)
-    out = np.empty(len(lx))
-    for lv in np.unique(level):
-        sel = np.flatnonzero(level == lv)
-        g = pyramid[lv]
-        gh, gw = g.shape
-        a0, a1 = c0[sel] >> lv, np.minimum(c1[sel] >> lv, gw - 1)
-        b0, b1 = r0[sel] >> lv, np.minimum(r1[sel] >> lv, gh - 1)
-        out[sel] = op(op(g[b0, a0], g[b0, a1]), op(g[b1, a0], g[b1, a1]))
-    return out
+    # floor(log2(span)) + 1 for span > 0, else 0: frexp's exponent, exactly
+    level = np.minimum(np.frexp(span.astype(float))[1].astype(np.int64), len(pyramid) - 1)
+    flat, base, gw, gh = _flat_pyramid(pyramid)
+    a0, a1 = c0 >> level, np.minimum(c1 >> level, gw[level] - 1)
+    b0, b1 = r0 >> level, np.minimum(r1 >> level, gh[level] - 1)
+    row0, row1 = base[level] + b0 * gw[level], base[level] + b1 * gw[level]
+    return op(op(flat[row0 + a0], flat[row0 + a1]), op(flat[row1 + a0], flat[row1 + a1]))
+
+
+_FLAT = {}  # id(pyramid) -> (pyramid, flat levels, level offsets, widths, heights)
+
+
+def _flat_pyramid(pyramid):
+    """The pyramid's levels in one flat array, with each level's offset, width and height."""
+    hit = _FLAT.get(id(pyramid))
+    if hit is None or hit[0] is not pyramid:
+        if len(_FLAT) >= 4:
+            _FLAT.clear()
+        sizes = [g.size for g in pyramid]
+        base = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+        hit = _FLAT[id(pyramid)] = (pyramid, np.concatenate([g.ravel() for g in pyramid]), base,
+                                    np.array([g.shape[1] for g in pyramid], dtype=np.int64),
+                                    np.array([g.shape[0] for g in pyramid], dtype=np.int64))
+    return hit[1:]
 
 
 @dataclass(frozen=True)
