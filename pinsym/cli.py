@@ -171,7 +171,7 @@ def _cmd_placements(args) -> int:
     from .placements import placements_command
 
     params = {k: v for k, v in (("iterations", args.iterations), ("points", args.points),
-                                ("patches", args.patches), ("tie", args.tie)) if v is not None}
+                                ("patches", args.patches)) if v is not None}
     print(placements_command(table=args.table, output=args.output, **params)["message"])
     return 0
 
@@ -228,10 +228,9 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("placements", help="optimise per-configuration sample offsets into tables/placements.json")
     p.add_argument("--table", help="configuration table (default tables/configurations.json)")
     p.add_argument("-o", "--output", help="output file (default tables/placements.json)")
-    p.add_argument("--iterations", type=int)
-    p.add_argument("--points", type=int)
-    p.add_argument("--patches", type=int)
-    p.add_argument("--tie", type=float)
+    p.add_argument("--iterations", type=int, help="optimisation steps (default 80)")
+    p.add_argument("--points", type=int, help="tiles per training patch (default 4096)")
+    p.add_argument("--patches", type=int, help="training patches (default 4)")
     p.set_defaults(run=_cmd_placements)
 
     p = sub.add_parser("spectrum", help="Figure 2: point set, averaged power spectrum and radial profile per placement")

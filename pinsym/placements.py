@@ -43,11 +43,10 @@ would take a point out of its tile stops at the boundary (barycentric weight ``m
 along it (``_feasible_step``), so every iterate stays in the kernel and in the tiles. z is rounded
 to 1e-12 after every step so that reruns agree to the 10 digits written.
 
-The previous construction (damped tied Lloyd, ``optimize_offsets``, then unconstrained Adam on the
-same spectral loss, ``spectral_refine``) is kept for comparison. Lloyd is the wrong objective for the
-radial peak: the peak sits at |k| = sqrt(N), sqrt(2N), 2 sqrt(N), the rings of the square lattice
-of pinwheel tiles paired into 1 x 2 rectangles, and Lloyd drives points towards it (tied Lloyd:
-peak 9.8).
+Lloyd relaxation (the first construction tried, see docs/sampling.md) is the wrong objective for
+the radial peak: the peak sits at |k| = sqrt(N), sqrt(2N), 2 sqrt(N), the rings of the square
+lattice of pinwheel tiles paired into 1 x 2 rectangles, and Lloyd drives points towards it (tied
+Lloyd: peak 9.8).
 """
 
 from __future__ import annotations
@@ -58,7 +57,6 @@ import re
 from fractions import Fraction
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from .sampler import DEFAULT_TABLE, PLACEMENTS, Tiling, load_tiling, patch, tiling_from_table
 
@@ -69,8 +67,6 @@ __all__ = [
     "DEFAULT_PLACEMENTS",
     "exact_offsets",
     "placement_offsets",
-    "optimize_offsets",
-    "spectral_refine",
     "moment_matrix",
     "mirror_map",
     "moment_kernel",
@@ -84,13 +80,9 @@ SCHEMA = "pinsym.placements/1"
 FIXED_POINT_CHILD = 2  # c3: its fixed point (3/2, 1/2) is inside the prototile
 VERTEX = "A"
 DEFAULT_PLACEMENTS = os.path.join(os.path.dirname(DEFAULT_TABLE), "placements.json")
-OPTIMIZE_DEFAULTS = {"points": 16384, "patches": 4, "iterations": 20, "queries_per_point": 16,
-                     "margin": 0.06, "seed": 20240611, "start": "centroid", "tie": 0.8, "step": 0.5}
 MOMENT_DEFAULTS = {"kernel_power": 1, "mirror": True, "iterations": 80, "points": 4096, "patches": 4,
                    "seed": 1000, "tau": 2.5, "alpha": 30.0, "smooth": 0.0, "second": 3.0, "rate": 0.015,
                    "margin": 0.02}
-SPECTRAL_DEFAULTS = {"spectral_iterations": 60, "spectral_points": 4096, "spectral_patches": 4,
-                     "spectral_seed": 1000, "tau": 2.5, "alpha": 30.0, "smooth": 3.0, "rate": 0.01}
 
 
 def _fixed_point(matrix, offset):
@@ -141,64 +133,6 @@ def placement_offsets(tiling: Tiling, name: str, path=None) -> np.ndarray:
     if doc.get("table_digest") != tiling.digest:
         raise ValueError(f"{path} was computed for another table; run `pinsym placements`")
     return np.array([[float(v) for v in p] for p in doc["placements"]["optimized"]["offsets"]])
-
-
-def _clip_to_prototile(tiling: Tiling, pts: np.ndarray, margin: float = 1e-3) -> np.ndarray:
-    """Points moved into the prototile (barycentric weights clipped at ``margin``, renormalised)."""
-    A, B, C = tiling.prototile
-    T = np.array([A - C, B - C]).T
-    ab = np.linalg.solve(T, (pts - C).T).T
-    w = np.column_stack([ab, 1 - ab.sum(axis=1)])
-    w = np.clip(w, margin, None)
-    w /= w.sum(axis=1, keepdims=True)
-    return C + w[:, :2] @ T.T
-
-
-def optimize_offsets(tiling: Tiling, *, points=16384, patches=4, iterations=40, queries_per_point=16,
-                     margin=0.06, seed=20240611, start="centroid", tie=0.8, step=1.0,
-                     history=None) -> np.ndarray:
-    """Lloyd relaxation with offsets tied per configuration (the previous construction, kept for
-    comparison). Each iteration moves every point of several large fixed patches towards the
-    centroid of its Voronoi cell (estimated on a fine grid), maps each move into its tile's prototile
-    frame, averages the moves per configuration and moves offsets by ``step`` times that (damped).
-
-    ``points`` tiles per patch, ``patches`` patches (seeds ``seed, seed+1, ...``), ``iterations``
-    steps, ``queries_per_point`` grid queries per point for the Voronoi centroids. Deterministic.
-    ``history``, if a list, receives the mean squared move per iteration.
-    """
-    offsets = placement_offsets(tiling, start) if isinstance(start, str) else np.array(start, float)
-    g = int(np.ceil(np.sqrt(points * queries_per_point)))
-    t = (np.arange(g) + 0.5) / g
-    queries = np.stack(np.meshgrid(t, t), axis=-1).reshape(-1, 2)
-    tiles = []
-    for i in range(patches):
-        lin, off, cfg = patch(tiling, points, seed=seed + i)
-        tiles.append((lin, off, cfg, np.linalg.inv(lin)))
-    for _ in range(iterations):
-        move = np.zeros((tiling.count, 2))
-        votes = np.zeros(tiling.count)
-        for lin, off, cfg, inv in tiles:
-            pts = np.einsum("nab,nb->na", lin, offsets[cfg]) + off
-            _, owner = cKDTree(pts).query(queries, workers=2)
-            count = np.bincount(owner, minlength=len(pts))
-            cx = np.bincount(owner, queries[:, 0], minlength=len(pts))
-            cy = np.bincount(owner, queries[:, 1], minlength=len(pts))
-            vote = (count > 0) & ((pts >= margin) & (pts <= 1 - margin)).all(axis=1)
-            d = np.column_stack([cx[vote] / count[vote], cy[vote] / count[vote]]) - pts[vote]
-            local = np.einsum("nab,nb->na", inv[vote], d)
-            for j in range(2):
-                move[:, j] += np.bincount(cfg[vote], local[:, j], minlength=tiling.count)
-            votes += np.bincount(cfg[vote], minlength=tiling.count)
-        shift = np.divide(move, votes[:, None], out=np.zeros_like(move), where=votes[:, None] > 0)
-        common = (votes @ shift) / votes.sum()
-        shift = step * (common + (1.0 - tie) * (shift - common))
-        offsets = _clip_to_prototile(tiling, offsets + shift)
-        if tie > 0:
-            mean = tiling.frequency @ offsets
-            offsets = mean + (1.0 - tie) * (offsets - mean)
-        if history is not None:
-            history.append(float(np.mean(np.sum(shift**2, axis=1))))
-    return offsets
 
 
 class _SpectralLoss:
@@ -262,29 +196,6 @@ class _SpectralLoss:
 
     def summary(self, profile):
         return float(profile[1:self.upto].mean()), float(profile[1:self.kmax + 1].max())
-
-
-def spectral_refine(tiling: Tiling, offsets: np.ndarray, *, spectral_iterations=60, spectral_points=4096,
-                    spectral_patches=4, spectral_seed=1000, tau=2.5, alpha=30.0, smooth=3.0, rate=0.01,
-                    history=None) -> np.ndarray:
-    """Stage 2 of the previous construction: Adam on the offsets, unconstrained, against the spectral
-    loss (``_SpectralLoss``) over fixed patches, clipped into the prototile.
-
-    ``history``, if a list, receives ``(loss, low band, radial peak)`` of the patches per step.
-    Deterministic.
-    """
-    objective = _SpectralLoss(tiling, spectral_points, spectral_patches, spectral_seed, tau, alpha, smooth)
-    o = np.array(offsets, dtype=float)
-    m1, m2 = np.zeros_like(o), np.zeros_like(o)
-    for it in range(spectral_iterations):
-        loss, grad, profile = objective(o)
-        m1 = 0.9 * m1 + 0.1 * grad
-        m2 = 0.999 * m2 + 0.001 * grad * grad
-        step = rate * (m1 / (1 - 0.9 ** (it + 1))) / (np.sqrt(m2 / (1 - 0.999 ** (it + 1))) + 1e-12)
-        o = np.round(_clip_to_prototile(tiling, o - step), 10)
-        if history is not None:
-            history.append((loss, *objective.summary(profile)))
-    return o
 
 
 def moment_matrix(tiling: Tiling):

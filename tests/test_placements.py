@@ -37,17 +37,6 @@ def test_unknown_parameter_is_refused(tmp_path):
         pl.placements_command(table=chirality_table(), output=tmp_path / "x.json", bogus=1)
 
 
-def test_spectral_refine_lowers_its_loss_and_stays_in_the_prototile():
-    t = tiling_from_table(chirality_table())
-    hist = []
-    o = pl.spectral_refine(t, pl.placement_offsets(t, "vertex") * 0.98 + 0.02 * pl.placement_offsets(t, "centroid"),
-                           spectral_iterations=12, spectral_points=256, spectral_patches=1, history=hist)
-    assert hist[-1][0] < hist[0][0]
-    A, B, C = t.prototile
-    ab = np.linalg.solve(np.array([A - C, B - C]).T, (o - C).T).T
-    assert (ab >= 0).all() and (ab.sum(1) <= 1).all()
-
-
 @pytest.fixture(scope="module")
 def small_n_measures():
     n, seeds = 1024, 8
