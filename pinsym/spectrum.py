@@ -59,14 +59,16 @@ def radial_profile(spectrum: np.ndarray):
 
 
 def anisotropy(spectrum: np.ndarray):
-    """``(r, dB)``: ``10 log10(var / mean^2)`` of the spectrum over each annulus (r >= 1)."""
+    """``(r, dB)``: ``10 log10(var / mean^2)`` of the spectrum over each annulus (r >= 1); -inf for a
+    perfectly isotropic annulus, NaN for an empty one."""
     kmax = spectrum.shape[0] // 2
     bins = np.floor(_radii(spectrum) + 0.5).astype(int).ravel()
     flat = spectrum.ravel()
     out = np.full(kmax + 1, np.nan)
     for r in range(1, kmax + 1):
         v = flat[bins == r]
-        out[r] = 10 * np.log10(v.var() / v.mean() ** 2) if v.mean() > 0 else np.nan
+        with np.errstate(divide="ignore"):
+            out[r] = 10 * np.log10(v.var() / v.mean() ** 2) if v.mean() > 0 else np.nan
     return np.arange(kmax + 1), out
 
 
