@@ -162,7 +162,8 @@ def _cmd_sample(args) -> int:
     window = None if args.window is None else tuple(float(v) for v in args.window)
     summary = sample_command(args.n, seed=args.seed, density=args.density, window=window,
                              placement=args.placement, output=args.output, invert=args.invert)
-    print(summary["message"] + (f" ({summary['rate'] / 1e6:.1f} M points/s)" if summary["seconds"] > 0 else "")
+    rate = summary["rate"]
+    print(summary["message"] + (f" ({rate / 1e6:.1f} M points/s)" if rate >= 1e6 else f" ({rate:,.0f} points/s)")
           + (f", wrote {summary['output']}" if summary["output"] else ""))
     return 0
 
