@@ -93,6 +93,8 @@ def _cmd_enumerate(args) -> int:
     from .tables import build_table, write_tables
 
     seed = args.seed or PAPER_EXAMPLE
+    if args.verify and args.depth < 3:
+        raise ValueError(f"--verify needs --depth >= 3 to see complete tiles, got {args.depth}")
     t0 = time.perf_counter()
     check_configuration(seed)
     table = closure(seed)
@@ -154,6 +156,16 @@ def _count(text: str) -> int:
         return int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"the number of points must be a whole number, got {text!r}") from None
+
+
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
 
 
 def _cmd_sample(args) -> int:
@@ -229,9 +241,9 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("placements", help="optimise per-configuration sample offsets into tables/placements.json")
     p.add_argument("--table", help="configuration table (default tables/configurations.json)")
     p.add_argument("-o", "--output", help="output file (default tables/placements.json)")
-    p.add_argument("--iterations", type=int, help="optimisation steps (default 80)")
-    p.add_argument("--points", type=int, help="tiles per training patch (default 4096)")
-    p.add_argument("--patches", type=int, help="training patches (default 4)")
+    p.add_argument("--iterations", type=_positive, help="optimisation steps (default 80)")
+    p.add_argument("--points", type=_positive, help="tiles per training patch (default 4096)")
+    p.add_argument("--patches", type=_positive, help="training patches (default 4)")
     p.set_defaults(run=_cmd_placements)
 
     p = sub.add_parser("spectrum", help="Figure 2: point set, averaged power spectrum and radial profile per placement")
