@@ -154,9 +154,16 @@ def read_patch(patch) -> Reading:
         raise GeometryError(f"a point has more than {_MAX_LIST} tiles")
     walks = np.stack(steps, axis=1) if steps else np.full((4 * n, 1), -1, dtype=np.int64)
     string_ids = np.full(n, -1, dtype=np.int64)
-    unique, inverse = np.unique(code.reshape(-1, 4)[tile_complete], axis=0, return_inverse=True)
+    lists = code.reshape(-1, 4)[tile_complete]
+    # Number each column's distinct lists, then the 4-tuples of those small numbers: two cheap
+    # 1-D uniques instead of one row-wise sort.
+    columns = [np.unique(lists[:, k], return_inverse=True) for k in range(4)]
+    width = max(len(values) for values, _ in columns) if len(lists) else 1
+    packed = sum(inverse.ravel() * width ** (3 - k) for k, (_, inverse) in enumerate(columns)) if len(lists) else lists[:, 0]
+    unique, inverse = np.unique(packed, return_inverse=True)
     string_ids[tile_complete] = inverse.ravel()
-    names = ["-".join(_decode(int(x)) for x in row) for row in unique]
+    digits = [[(u // width ** (3 - k)) % width for k in range(4)] for u in unique.tolist()]
+    names = ["-".join(_decode(int(columns[k][0][d])) for k, d in enumerate(row)) for row in digits]
     return Reading(inc, walks, tile_complete, string_ids, names)
 
 
