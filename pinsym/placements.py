@@ -17,8 +17,8 @@ and ``optimized``: per-configuration offsets ``o_c = g + delta_c`` (g the centro
 
 Why the centroid integrates smooth functions so well: the mean of a tile's five children's centroids
 is its own centroid, so every supertile's points have exactly the supertile's first moment, and a
-smooth integrand's error starts at second order. Per-configuration offsets break that (the previous
-optimised placement, unconstrained: Gaussian MSE 1.9e4x below random against the centroid's 2.8e6x):
+smooth integrand's error starts at second order. Per-configuration offsets break that (an earlier
+optimised placement, unconstrained: Gaussian MSE 1.9e4x below random against the centroid's 3.05e6x):
 their displacements add up to a low-frequency displacement field whose power at |k| = 1..3 is far too
 small (~1e-7) for a finite-patch periodogram to see, so no spectral penalty could control it.
 
@@ -35,13 +35,15 @@ optimised from z = 0 by Adam on ``_SpectralLoss`` over ``patches`` fixed patches
 ``alpha * (weighted mean periodogram over 1 <= |k| < sqrt(N)/2) + sum_r max(0, profile(r) - tau)^2``
 (r <= 2 sqrt(N); the low-band weight grows as ``1 + (8/|k|)^2`` towards the origin), with the exact
 periodogram gradient through each point ``x = lin @ offset + off``, plus ``second`` times
-``_second_moment_penalty``: the spread of the children's displacement second moments
-``sum_k L_k delta delta^T L_k^T`` around one isotropic value. With first moments exact, the next
-error term of a smooth integrand is second order, and these second moments are what the offsets
-change (measured: the Gaussian error grows about as |delta|^2 when delta is scaled). A step that
-would take a point out of its tile stops at the boundary (barycentric weight ``margin``) and slides
-along it (``_feasible_step``), so every iterate stays in the kernel and in the tiles. z is rounded
-to 1e-12 after every step so that reruns agree to the 10 digits written.
+``_SecondMoments``: with first moments exact, the next error term of a smooth integrand over a
+supertile is its points' second-moment deviation ``E`` from the supertile's own, and what makes it
+random is how ``E`` varies between configurations, so the penalty is the spread of ``E`` around one
+isotropic value at supertile levels 1..3. At N = 4096 (128 seeds) that takes the Gaussian MSE to
+3.9e6x below random, 1.27x better than the centroid, with low band 0.069 and radial peak 2.25 (at
+N = 16384 it is only level with it: 9.21e6x against 9.19e6x). A step that would take a point out
+of its tile stops at the boundary (barycentric weight ``margin``) and slides along it
+(``_feasible_step``), so every iterate stays in the kernel and in the tiles. z is rounded to 1e-12
+after every step so that reruns agree to the 10 digits written.
 
 Lloyd relaxation (the first construction tried, see docs/sampling.md) is the wrong objective for
 the radial peak: the peak sits at |k| = sqrt(N), sqrt(2N), 2 sqrt(N), the rings of the square
@@ -81,8 +83,8 @@ FIXED_POINT_CHILD = 2  # c3: its fixed point (3/2, 1/2) is inside the prototile
 VERTEX = "A"
 DEFAULT_PLACEMENTS = os.path.join(os.path.dirname(DEFAULT_TABLE), "placements.json")
 MOMENT_DEFAULTS = {"kernel_power": 1, "mirror": True, "iterations": 80, "points": 4096, "patches": 4,
-                   "seed": 1000, "tau": 2.5, "alpha": 30.0, "smooth": 0.0, "second": 3.0, "rate": 0.015,
-                   "margin": 0.02}
+                   "seed": 1000, "tau": 2.5, "alpha": 30.0, "smooth": 0.0, "second": 300.0,
+                   "second_levels": 3, "rate": 0.015, "margin": 0.02}
 
 
 def _fixed_point(matrix, offset):
@@ -273,26 +275,57 @@ def _barycentric(tiling: Tiling):
     return W, w0
 
 
-def _second_moment_penalty(tiling: Tiling, delta: np.ndarray):
-    """``(P, dP/ddelta)``: how far the children's displacement second moments
-    ``S_c = sum_k L_k delta_d delta_d^T L_k^T`` (d = children(c)[k]) are from one isotropic
-    ``s I`` (s their frequency-weighted mean half-trace), ``P = sum_c f_c |S_c - s I|^2 / s^2``."""
-    L, ch, f = tiling.lin, tiling.children, tiling.frequency
-    v = np.einsum("kab,ckb->cka", L, delta[ch])  # L_k delta_d, (count, 5, 2)
-    S = np.einsum("cka,ckb->cab", v, v)
-    s = float(f @ np.trace(S, axis1=1, axis2=2)) / 2
-    E = S - s * np.eye(2)
-    raw = float(f @ np.einsum("cab,cab->c", E, E))
-    if s <= 0:
-        return 0.0, np.zeros_like(delta)
-    # d raw / d delta_d = sum over (c, k) with children(c)[k] = d of 4 f_c L_k^T E_c L_k delta_d
-    gk = 4 * f[:, None, None] * np.einsum("kba,cbe,cke->cka", L, E, v)
-    gs = 2 * f[:, None, None] * np.einsum("kba,ckb->cka", L, v) / 2  # d s / d delta_d terms
-    grad_raw, grad_s = np.zeros_like(delta), np.zeros_like(delta)
-    for j in range(2):
-        np.add.at(grad_raw[:, j], ch.ravel(), gk[..., j].ravel())
-        np.add.at(grad_s[:, j], ch.ravel(), gs[..., j].ravel())
-    return raw / s**2, grad_raw / s**2 - 2 * raw / s**3 * grad_s
+def _supertiles(tiling: Tiling, level: int):
+    """Every configuration's level-``level`` supertile in its own frame: ``(lin, off, cfg)``, leaf k
+    of configuration c being ``x -> lin[c, k] @ x + off[c, k]`` with configuration ``cfg[c, k]``."""
+    lin = np.broadcast_to(np.eye(2), (tiling.count, 1, 2, 2))
+    off, cfg = np.zeros((tiling.count, 1, 2)), np.arange(tiling.count)[:, None]
+    for _ in range(level):
+        off = np.einsum("cnab,kb->cnka", lin, tiling.off) + off[:, :, None]
+        off = off.reshape(tiling.count, -1, 2)
+        lin = np.einsum("cnab,kbd->cnkad", lin, tiling.lin).reshape(tiling.count, -1, 2, 2)
+        cfg = tiling.children[cfg].reshape(tiling.count, -1)
+    return lin, off, cfg
+
+
+class _SecondMoments:
+    """The second-moment penalty and its exact gradient in the offsets.
+
+    With every supertile's first moment exact, a smooth integrand's error over a supertile S starts at
+    ``H(centre) : E_S / 2``, with ``E_S`` the second moment of its points (each weighted by its tile's
+    area) about the centroid minus that of S itself. Integrated against a smooth Hessian, what makes
+    that error random is how ``E_S`` varies from supertile to supertile: for the centroid only by
+    orientation, with the offsets also by configuration. So the penalty is the spread of ``E`` around
+    one isotropic ``s_j I`` over configurations (frequency-weighted) at levels ``1..levels``, each level
+    in its supertile's frame scaled to leaf area; relative to the centroid's ``sum |E|^2`` (the
+    centroid itself scores 0.047 on the real table, all of it anisotropy).
+    """
+
+    def __init__(self, tiling: Tiling, levels: int):
+        self.f = tiling.frequency
+        self.g = np.array(placement_offsets(tiling, "centroid"))
+        proto = tiling.prototile - tiling.prototile.mean(axis=0)
+        self.cov = proto.T @ proto / 12  # the prototile's own second moment about its centroid
+        self.st = [(5**j, *_supertiles(tiling, j)) for j in range(1, levels + 1)]
+        self.scale = sum(float(self.f @ np.einsum("cab,cab->c", E, E)) for E, _ in self._deviations(self.g))
+
+    def _deviations(self, o):
+        for size, lin, off, cfg in self.st:
+            p = np.einsum("cnab,cnb->cna", lin, o[cfg]) + off - self.g[0]
+            yield size * (np.einsum("cna,cnb->cab", p, p) / p.shape[1] - self.cov), (size, lin, cfg, p)
+
+    def __call__(self, o):
+        """``(P, dP/do)`` at offsets ``o`` (count, 2)."""
+        loss, grad = 0.0, np.zeros_like(o)
+        for E, (size, lin, cfg, p) in self._deviations(o):
+            # s_j is the minimiser of the spread, so it needs no derivative of its own
+            D = E - (self.f @ np.trace(E, axis1=1, axis2=2)) / (2 * self.f.sum()) * np.eye(2)
+            loss += float(self.f @ np.einsum("cab,cab->c", D, D))
+            gp = (4 * size / p.shape[1]) * self.f[:, None, None] * np.einsum("cab,cnb->cna", D, p)
+            local = np.einsum("cnba,cnb->cna", lin, gp)
+            for j in range(2):
+                grad[:, j] += np.bincount(cfg.ravel(), local[..., j].ravel(), minlength=len(o))
+        return loss / self.scale, grad / self.scale
 
 
 def _feasible_step(z, step, D, base, margin):
@@ -321,7 +354,7 @@ def _feasible_step(z, step, D, base, margin):
 
 def moment_refine(tiling: Tiling, *, kernel_power=1, mirror=True, moment_iterations=120, spectral_points=4096,
                   spectral_patches=4, spectral_seed=1000, tau=2.5, alpha=30.0, smooth=0.0, rate=0.01,
-                  margin=0.02, second=0.0, history=None, dims=None) -> np.ndarray:
+                  margin=0.02, second=0.0, second_levels=3, history=None, dims=None) -> np.ndarray:
     """The optimised placement: offsets ``g + K z`` with the columns of K an orthonormal basis of
     ``ker A^kernel_power`` (``moment_kernel``) and z optimised by Adam against the spectral loss
     (``_SpectralLoss``), starting from the centroid (z = 0). Every step stays inside the prototile
@@ -341,6 +374,7 @@ def moment_refine(tiling: Tiling, *, kernel_power=1, mirror=True, moment_iterati
     g = np.array(placement_offsets(tiling, "centroid"))
     W, w0 = _barycentric(tiling)
     objective = _SpectralLoss(tiling, spectral_points, spectral_patches, spectral_seed, tau, alpha, smooth)
+    moments = _SecondMoments(tiling, second_levels) if second else None
     z = np.zeros(K.shape[1])
     m1, m2 = np.zeros_like(z), np.zeros_like(z)
     offsets = lambda z: g + (K @ z).reshape(-1, 2)
@@ -348,8 +382,8 @@ def moment_refine(tiling: Tiling, *, kernel_power=1, mirror=True, moment_iterati
     D = np.einsum("cjd,jk->ckd", K.reshape(tiling.count, 2, -1), W).reshape(3 * tiling.count, -1)
     for it in range(moment_iterations):
         loss, grad, profile = objective(offsets(z))
-        if second:
-            p2, g2 = _second_moment_penalty(tiling, offsets(z) - g)
+        if moments is not None:
+            p2, g2 = moments(offsets(z))
             loss, grad = loss + second * p2, grad + second * g2
         gz = K.T @ grad.ravel()
         m1 = 0.9 * m1 + 0.1 * gz
@@ -386,7 +420,7 @@ def placements_document(tiling: Tiling, optimized: np.ndarray, parameters: dict,
         "rule": "centroid plus a displacement delta in the mirror-symmetric kernel of the exact "
                 "first-moment map A (pinsym.placements.moment_matrix): every supertile of level >= 1 "
                 "keeps its centroid's first moment; delta = K z with z by Adam on a spectral loss (low "
-                "band plus radial-profile excess over tau, plus a children's second-moment penalty), "
+                "band plus radial-profile excess over tau, plus a supertiles' second-moment penalty), "
                 "kept inside the prototile (pinsym.placements.moment_refine)",
         "exact": False, "parameters": parameters,
         "offsets": [[f"{v:.10f}" for v in p] for p in optimized],
@@ -411,7 +445,8 @@ def placements_command(table=None, output=None, **parameters) -> dict:
 
     Parameters (``MOMENT_DEFAULTS``): ``iterations`` Adam steps over ``patches`` fixed patches of
     ``points`` tiles (seeds ``seed, seed+1, ...``), ``kernel_power`` (offsets in ker A^p), ``mirror``
-    (mirror pairs share offsets), ``tau``, ``alpha``, ``smooth``, ``second``, ``rate``, ``margin``.
+    (mirror pairs share offsets), ``tau``, ``alpha``, ``smooth``, ``second`` (weight of the
+    second-moment penalty over supertile levels ``1..second_levels``), ``rate``, ``margin``.
     Returns ``{"output": path, "count": configurations, "iterations": k, "kernel": dim,
     "residual": max |A delta| of the written offsets, "low_band", "peak", "message": ...}``. The same
     table and parameters give a byte-identical file.
@@ -427,8 +462,9 @@ def placements_command(table=None, output=None, **parameters) -> dict:
         tiling, kernel_power=params["kernel_power"], mirror=params["mirror"],
         moment_iterations=params["iterations"], spectral_points=params["points"],
         spectral_patches=params["patches"], spectral_seed=params["seed"], tau=params["tau"],
-        alpha=params["alpha"], smooth=params["smooth"], second=params["second"], rate=params["rate"],
-        margin=params["margin"], history=history, dims=dims)
+        alpha=params["alpha"], smooth=params["smooth"], second=params["second"],
+        second_levels=params["second_levels"], rate=params["rate"], margin=params["margin"],
+        history=history, dims=dims)
     written = np.array([[float(f"{v:.10f}") for v in p] for p in optimized])
     delta = written - np.array(placement_offsets(tiling, "centroid"))
     A = np.array(moment_matrix(tiling).tolist(), dtype=float)

@@ -1,7 +1,7 @@
 """Placements: the first-moment kernel is exact and what it claims (every supertile keeps its
 centroid's first moment), regeneration is byte-identical, the optimisers lower their loss and stay
-in the tiles, and the committed optimised placement beats the centroid on the low band and the
-radial peak (and, measured, not yet on the Gaussian error: see pinsym/placements.py)."""
+in the tiles, and the committed optimised placement beats the centroid on the low band, the radial
+peak and the Gaussian error."""
 
 import math
 import os
@@ -52,9 +52,6 @@ def test_optimized_beats_centroid_on_low_band_and_peak_at_small_n(small_n_measur
 
 
 @pytest.mark.skipif(not HAS_REAL, reason="real table or placements not generated")
-@pytest.mark.xfail(strict=True, reason="measured: offsets in the first-moment kernel keep exact first "
-                                       "moments but change second moments; the centroid still integrates "
-                                       "the Gaussian 2.6x better at N = 4096 (docs/sampling.md)")
 def test_optimized_beats_centroid_on_gaussian_error_at_small_n(small_n_measures):
     assert small_n_measures["optimized"]["gaussian_mse"] < small_n_measures["centroid"]["gaussian_mse"]
 
@@ -139,10 +136,13 @@ def test_moment_refine_stays_in_the_kernel_and_in_the_prototile():
 
 def test_second_moment_penalty_gradient_matches_finite_differences():
     t = tiling_from_table(chirality_table())
-    d = np.random.default_rng(2).normal(size=(t.count, 2)) * 0.1
-    p, grad = pl._second_moment_penalty(t, d)
+    penalty = pl._SecondMoments(t, 3)
+    g = pl.placement_offsets(t, "centroid")
+    assert math.isclose(penalty(g)[0], 0.0474, abs_tol=1e-4)  # the centroid's anisotropy alone
+    d = g + np.random.default_rng(2).normal(size=(t.count, 2)) * 0.1
+    p, grad = penalty(d)
     for c, j in ((0, 0), (1, 1)):
         e = np.zeros_like(d)
         e[c, j] = 1e-6
-        fd = (pl._second_moment_penalty(t, d + e)[0] - pl._second_moment_penalty(t, d - e)[0]) / 2e-6
+        fd = (penalty(d + e)[0] - penalty(d - e)[0]) / 2e-6
         assert math.isclose(fd, grad[c, j], rel_tol=1e-5, abs_tol=1e-9)
