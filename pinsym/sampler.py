@@ -47,6 +47,7 @@ import numpy as np
 from scipy.stats import qmc
 
 from . import density as _density
+from .offsets import PLACEMENTS, placement_offsets
 
 __all__ = [
     "MAX_POINTS",
@@ -65,7 +66,6 @@ __all__ = [
 ]
 
 MAX_POINTS = 10**8
-PLACEMENTS = ("optimized", "centroid", "fixed-point", "vertex")
 TABLE_SCHEMA = "pinsym.configurations/1"
 DEFAULT_TABLE = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "tables", "configurations.json")
 MIN_HEIGHT = 8  # rank digits that are exactly uniform; the rest perturb a rank by < 5**-8
@@ -307,9 +307,6 @@ _LAYOUTS: "weakref.WeakKeyDictionary[Tiling, dict]" = weakref.WeakKeyDictionary(
 
 def _layout(tiling: Tiling, placement) -> _Layout:
     if isinstance(placement, str):
-        # placements optimises its offsets with this module's patches, hence the late import.
-        from .placements import placement_offsets
-
         offsets = placement_offsets(tiling, placement)
     else:
         offsets = np.asarray(placement, dtype=float)

@@ -355,7 +355,7 @@ def check_vectors(vectors: dict, table_dir="tables") -> list[str]:
 def _check_samples(samples: dict, directory: Path) -> list[str]:
     import numpy as np
 
-    from .placements import placement_offsets
+    from .offsets import placement_offsets
     from .sampler import load_tiling
 
     if not samples["vectors"]:

@@ -3,6 +3,7 @@ centroid's first moment), regeneration is byte-identical, the optimisers lower t
 in the tiles, and the committed optimised placement beats the centroid on the low band, the radial
 peak and the Gaussian error."""
 
+import json
 import math
 import os
 
@@ -23,7 +24,7 @@ def test_regeneration_is_byte_identical_on_a_tiny_configuration(tmp_path):
     pl.placements_command(table=chirality_table(), output=b, **TINY)
     assert a.read_bytes() == b.read_bytes()
     assert "3 spectral steps" in ra["message"]
-    doc = pl._read_document(a)
+    doc = json.loads(a.read_text())
     conv = doc["placements"]["optimized"]["convergence"]
     assert len(conv["loss_low_band_peak"]) == 3 and conv["kernel_dimension"] == ra["kernel"]
     # every innermost list on one line (one configuration per line), no bare scalar lines

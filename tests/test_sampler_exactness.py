@@ -23,7 +23,7 @@ import numpy as np
 import pytest
 
 from pinsym import sampler
-from pinsym.placements import exact_offsets
+from pinsym.offsets import exact_offsets
 
 TABLE = sampler.DEFAULT_TABLE
 pytestmark = pytest.mark.skipif(not os.path.isfile(TABLE), reason="tables/configurations.json not generated yet")

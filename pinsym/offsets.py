@@ -1,0 +1,88 @@
+"""Where a tile's sample point goes, as data: the named placements' offsets per configuration.
+
+Offsets are in prototile coordinates (P = A(2,0) B(2,1) C(0,0)); a tile with affine map F puts its
+point at F(offset of its configuration). Three fixed placements, exact and the same for every
+configuration (the paper's Figure 2):
+
+- ``centroid``: (A + B + C) / 3 = (4/3, 1/3);
+- ``fixed-point``: the point that coincides with its own image in child ``FIXED_POINT_CHILD``, the
+  fixed point of that child map ``x = M x + o``, i.e. ``(I - M)^-1 o``; with this placement a
+  tile's point is also its child's point, so every level's points contain the coarser level's;
+- ``vertex``: the corner ``VERTEX`` of the prototile.
+
+``optimized`` is read from ``tables/placements.json``, which ``pinsym.placements`` computes. This
+module comes before the sampler, which only reads offsets.
+
+>>> from pinsym.sampler import chirality_table, tiling_from_table
+>>> exact_offsets(tiling_from_table(chirality_table()), "fixed-point")[0]
+(Fraction(3, 2), Fraction(1, 2))
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from fractions import Fraction
+
+import numpy as np
+
+__all__ = ["PLACEMENTS", "SCHEMA", "FIXED_POINT_CHILD", "VERTEX", "DEFAULT_PLACEMENTS", "exact_offsets",
+           "placement_offsets"]
+
+PLACEMENTS = ("optimized", "centroid", "fixed-point", "vertex")
+SCHEMA = "pinsym.placements/1"
+FIXED_POINT_CHILD = 2  # c3: its fixed point (3/2, 1/2) is inside the prototile
+VERTEX = "A"
+DEFAULT_PLACEMENTS = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "tables",
+                                  "placements.json")
+
+
+def _fixed_point(matrix, offset):
+    (a, b), (c, d) = matrix
+    # (I - M) x = o, solved exactly by Cramer's rule.
+    p, q, r, s = 1 - a, -b, -c, 1 - d
+    det = p * s - q * r
+    return ((s * offset[0] - q * offset[1]) / det, (p * offset[1] - r * offset[0]) / det)
+
+
+def exact_offsets(tiling, name: str) -> list[tuple[Fraction, Fraction]]:
+    """The exact offsets of a fixed placement, one per configuration."""
+    proto = tiling.exact["prototile"]
+    if name == "centroid":
+        point = tuple(sum(proto[k][i] for k in "ABC") / 3 for i in range(2))
+    elif name == "fixed-point":
+        point = _fixed_point(tiling.exact["matrix"][FIXED_POINT_CHILD],
+                             tiling.exact["offset"][FIXED_POINT_CHILD])
+    elif name == "vertex":
+        point = proto[VERTEX]
+    else:
+        raise ValueError(f"{name!r} is not a fixed placement")
+    return [point] * tiling.count
+
+
+def _read_document(path) -> dict:
+    with open(path, encoding="utf-8") as fh:
+        doc = json.load(fh)
+    if doc.get("schema") != SCHEMA:
+        raise ValueError(f"{path} is not a {SCHEMA} file")
+    return doc
+
+
+def placement_offsets(tiling, name: str, path=None) -> np.ndarray:
+    """The ``(count, 2)`` float offsets of a named placement for ``tiling``.
+
+    ``optimized`` is read from ``tables/placements.json`` (or ``path``), which must have been
+    computed for this very table (its digest is checked).
+    """
+    if name not in PLACEMENTS:
+        raise ValueError(f"unknown placement {name!r}; choose one of {', '.join(PLACEMENTS)}")
+    if name != "optimized":
+        return np.array([[float(v) for v in p] for p in exact_offsets(tiling, name)])
+    path = os.fspath(path or DEFAULT_PLACEMENTS)
+    if not os.path.isfile(path):
+        raise ValueError(f"no optimised placement at {path}; run `pinsym placements`")
+    doc = _read_document(path)
+    if doc.get("table_digest") != tiling.digest:
+        raise ValueError(f"{path} was computed for another table; run `pinsym placements`")
+    return np.array([[float(v) for v in p] for p in doc["placements"]["optimized"]["offsets"]])
+
