@@ -25,14 +25,20 @@ class _UserError(Exception):
     pass
 
 
-def _depth(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"depth must be a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"depth must be >= 0, got {value}")
-    return value
+def _whole(what: str, minimum: int | None = None):
+    """An argparse type: a whole number (at least ``minimum``), named ``what`` in its error."""
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{what} must be a whole number, got {text!r}") from None
+        if minimum is not None and value < minimum:
+            raise argparse.ArgumentTypeError(f"{what} must be >= {minimum}, got {value}")
+        return value
+    return parse
+
+
+_depth = _whole("depth", 0)
 
 
 def _exact(text: str) -> Fraction:
@@ -151,23 +157,6 @@ def _cmd_vectors(args) -> int:
     return 0
 
 
-def _count(text: str) -> int:
-    try:
-        return int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"the number of points must be a whole number, got {text!r}") from None
-
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
-    return value
-
-
 def _cmd_sample(args) -> int:
     from .sampler import sample_command
 
@@ -229,7 +218,7 @@ def _parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_enumerate)
 
     p = sub.add_parser("sample", help="table-driven pinwheel point set in the unit square (or a window)")
-    p.add_argument("-n", type=_count, required=True, help="number of points (in expectation under a density)")
+    p.add_argument("-n", type=_whole("the number of points"), required=True, help="number of points (in expectation under a density)")
     p.add_argument("-s", "--seed", type=int, help="random seed (reproducible)")
     p.add_argument("--density", help="greyscale PNG: brighter is denser (see --invert)")
     p.add_argument("--invert", action="store_true", help="darker is denser")
@@ -241,14 +230,14 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("placements", help="optimise per-configuration sample offsets into tables/placements.json")
     p.add_argument("--table", help="configuration table (default tables/configurations.json)")
     p.add_argument("-o", "--output", help="output file (default tables/placements.json)")
-    p.add_argument("--iterations", type=_positive, help="optimisation steps (default 80)")
-    p.add_argument("--points", type=_positive, help="tiles per training patch (default 4096)")
-    p.add_argument("--patches", type=_positive, help="training patches (default 4)")
+    p.add_argument("--iterations", type=_whole("--iterations", 1), help="optimisation steps (default 80)")
+    p.add_argument("--points", type=_whole("--points", 1), help="tiles per training patch (default 4096)")
+    p.add_argument("--patches", type=_whole("--patches", 1), help="training patches (default 4)")
     p.set_defaults(run=_cmd_placements)
 
     p = sub.add_parser("spectrum", help="Figure 2: point set, averaged power spectrum and radial profile per placement")
-    p.add_argument("-n", type=_count, default=4096, help="points per realisation (default 4096)")
-    p.add_argument("--seeds", type=_count, default=32, help="realisations averaged (default 32)")
+    p.add_argument("-n", type=_whole("the number of points"), default=4096, help="points per realisation (default 4096)")
+    p.add_argument("--seeds", type=_whole("--seeds"), default=32, help="realisations averaged (default 32)")
     p.add_argument("--placement", default="all",
                    help="all (centroid, fixed-point, vertex, optimized), one placement, random or jittered")
     p.add_argument("-o", "--output", help="figure file: .png, .svg or .pdf")
