@@ -48,6 +48,7 @@ from fractions import Fraction
 import numpy as np
 
 from .offsets import DEFAULT_PLACEMENTS, FIXED_POINT_CHILD, SCHEMA, VERTEX, exact_offsets, placement_offsets
+from .progress import progress
 from .sampler import Tiling, load_tiling, patch, tiling_from_table
 
 __all__ = [
@@ -308,7 +309,7 @@ def moment_refine(tiling: Tiling, *, kernel_power=1, mirror=True, moment_iterati
     offsets = lambda z: g + (K @ z).reshape(-1, 2)
     # barycentric weights as an affine map of z: w = (g @ W + w0) + D z, D (3 count, dim)
     D = np.einsum("cjd,jk->ckd", K.reshape(tiling.count, 2, -1), W).reshape(3 * tiling.count, -1)
-    for it in range(moment_iterations):
+    for it in progress(range(moment_iterations), "optimising"):
         loss, grad, profile = objective(offsets(z))
         if moments is not None:
             p2, g2 = moments(offsets(z))

@@ -17,6 +17,7 @@ import os
 import numpy as np
 
 from . import spectrum as _spectrum
+from .progress import progress
 
 __all__ = ["realisations", "measure", "figure2", "spectrum_command", "plot_integration_error",
            "gaussian_variance"]
@@ -176,7 +177,7 @@ def spectrum_command(n: int = 4096, *, seeds: int = 32, placement: str = "all", 
         if not os.path.isdir(os.path.dirname(os.path.abspath(os.fspath(output)))):
             raise ValueError(f"output directory of {output!r} does not exist")
     results = {}
-    for name in names:
+    for name in progress(names, "measuring"):
         sets = realisations(name, n, seeds, table=table)
         res = measure(sets, n, kmax)
         res["points"] = sets[0]
