@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .atomic import write_text
+from .atomic import atomic_path, write_text
 from .backends import FloatBackend, LoudFailure, PrecisionError, get_backend
 from .closure import closure
 from .patches import SEEDS, build_patch
@@ -364,7 +364,8 @@ def plot(rows: list[dict], far: list[dict], path, where: str = "") -> Path:
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=100)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100, format=path.suffix.lstrip(".") or "png")
     plt.close(fig)
     return path
 
