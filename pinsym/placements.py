@@ -47,6 +47,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from .atomic import write_text
 from .offsets import DEFAULT_PLACEMENTS, FIXED_POINT_CHILD, SCHEMA, VERTEX, exact_offsets, placement_offsets
 from .progress import progress
 from .sampler import Tiling, load_tiling, patch, tiling_from_table
@@ -406,14 +407,7 @@ def placements_command(table=None, output=None, **parameters) -> dict:
     doc = placements_document(tiling, optimized, params, convergence)
     output = os.fspath(output or DEFAULT_PLACEMENTS)
     text = _compact_json(doc)
-    tmp = f"{output}.{os.getpid()}.tmp"
-    try:
-        with open(tmp, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, output)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    write_text(output, text)
     directory = os.path.dirname(os.path.abspath(output))
     if os.path.isfile(os.path.join(directory, "SHA256SUMS")):
         from .tables import write_sums

@@ -17,6 +17,7 @@ import os
 import numpy as np
 
 from . import spectrum as _spectrum
+from .atomic import atomic_path
 from .progress import progress
 
 __all__ = ["realisations", "measure", "figure2", "spectrum_command", "plot_integration_error",
@@ -141,14 +142,11 @@ def _save(fig, path) -> None:
     ext = os.path.splitext(path)[1].lower()
     if ext not in (".png", ".svg", ".pdf"):
         raise ValueError(f"output {path!r} must end in .png, .svg or .pdf")
-    tmp = os.path.join(directory, f".{os.path.basename(path)}.{os.getpid()}.tmp{ext}")
     try:
-        fig.savefig(tmp, dpi=110, metadata={"Software": None} if ext == ".png" else None)
-        os.replace(tmp, path)
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=110, format=ext[1:], metadata={"Software": None} if ext == ".png" else None)
     finally:
         _plt().close(fig)
-        if os.path.exists(tmp):
-            os.remove(tmp)
 
 
 def spectrum_command(n: int = 4096, *, seeds: int = 32, placement: str = "all", output=None,

@@ -47,6 +47,7 @@ import numpy as np
 from scipy.stats import qmc
 
 from . import density as _density
+from .atomic import atomic_path
 from .offsets import PLACEMENTS, placement_offsets
 
 __all__ = [
@@ -860,7 +861,7 @@ class PinwheelEngine(qmc.QMCEngine):
 
 def write_points(points: np.ndarray, path) -> None:
     """Write points by extension: ``.txt`` (one ``x y`` per line), ``.csv`` (``x,y``) or ``.npy``.
-    The file appears whole or not at all (temp file, then ``os.replace``)."""
+    The file appears whole or not at all (``pinsym.atomic``)."""
     path = os.fspath(path)
     ext = os.path.splitext(path)[1].lower()
     if ext not in (".txt", ".csv", ".npy"):
@@ -868,17 +869,11 @@ def write_points(points: np.ndarray, path) -> None:
     directory = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(directory):
         raise ValueError(f"output directory {directory!r} does not exist")
-    tmp = os.path.join(directory, f".{os.path.basename(path)}.{os.getpid()}.tmp")
-    try:
-        with open(tmp, "wb") as fh:
-            if ext == ".npy":
-                np.save(fh, points)
-            else:
-                np.savetxt(fh, points, fmt="%.17g", delimiter="," if ext == ".csv" else " ")
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    with atomic_path(path) as tmp, open(tmp, "wb") as fh:
+        if ext == ".npy":
+            np.save(fh, points)
+        else:
+            np.savetxt(fh, points, fmt="%.17g", delimiter="," if ext == ".csv" else " ")
 
 
 def sample_command(n, *, seed=None, density=None, window=None, placement="optimized", output=None,

@@ -42,6 +42,7 @@ from fractions import Fraction
 from pathlib import Path
 
 from .atomic import write_text
+from .offsets import SCHEMA as PLACEMENTS_SCHEMA
 from .tables import JSON_NAME, SCHEMA_NAME, TableError, load_table, write_sums
 
 __all__ = [
@@ -61,7 +62,6 @@ __all__ = [
 VECTORS_NAME = "vectors.json"
 VECTORS_SCHEMA = "pinsym.vectors/1"
 PLACEMENTS_NAME = "placements.json"
-PLACEMENTS_SCHEMA = "pinsym.placements/1"
 PATHS = 40
 MAX_LENGTH = 12
 LCG_SEED = 20240611
