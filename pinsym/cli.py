@@ -118,7 +118,9 @@ def _cmd_enumerate(args) -> int:
     smallest = min(freqs.values())
     print(f"frequencies: exact rationals summing to {sum(freqs.values())}; smallest {smallest} "
           f"(~{float(smallest):.3e}), largest {max(freqs.values())}")
-    print(f"vertex stars: {info['vertex_stars']} ({info['vertex_stars_up_to_mirror']} up to mirror images)")
+    print(f"vertex stars: {info['vertex_stars']} ({info['vertex_stars_up_to_mirror']} up to mirror images); "
+          f"hypotenuse partner: kite in {info['hypotenuse_partners']['kite']}, "
+          f"rectangle in {info['hypotenuse_partners']['rectangle']} configurations")
     ok = all(info[f] for f in flags) and info["perron_frobenius_eigenvalue"] == 5
     if args.verify:
         from .verify import verify

@@ -20,7 +20,8 @@ from sympy import QQ
 from sympy.polys.matrices import DomainMatrix
 
 from pinsym.closure import closure
-from pinsym.strings import mirror_string, validate_string
+from pinsym.rules import hypotenuse_partner
+from pinsym.strings import mirror_string, relative_lists, validate_string
 
 __all__ = [
     "canonical_ids",
@@ -208,8 +209,10 @@ def vertex_stars(graph: nx.DiGraph, identify_mirrors: bool = False) -> list[str]
 
 
 def summary(graph: nx.DiGraph) -> dict:
-    """Plain data about the graph, for the CLI: counts, primitivity, eigenvalue, vertex stars."""
+    """Plain data about the graph, for the CLI: counts, primitivity, eigenvalue, vertex stars,
+    and how many configurations have each kind of hypotenuse partner."""
     chiralities = [graph.nodes[s]["chirality"] for s in graph]
+    partners = [hypotenuse_partner(relative_lists(s)) for s in graph]
     primitive = is_primitive(graph)
     return {
         "count": graph.number_of_nodes(),
@@ -223,4 +226,5 @@ def summary(graph: nx.DiGraph) -> dict:
         "mirror_is_automorphism": mirror_is_automorphism(graph),
         "vertex_stars": len(vertex_stars(graph)),
         "vertex_stars_up_to_mirror": len(vertex_stars(graph, identify_mirrors=True)),
+        "hypotenuse_partners": {kind: partners.count(kind) for kind in ("rectangle", "kite")},
     }

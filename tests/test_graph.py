@@ -159,3 +159,12 @@ def test_summary_is_plain_data(graph):
     assert data["primitive"] and data["perron_frobenius_eigenvalue"] == 5
     assert data["vertex_stars"] == len(vertex_stars(graph))
     assert all(isinstance(v, (int, bool, dict, type(None))) for v in data.values())
+
+
+def test_both_hypotenuse_partners_occur_and_every_configuration_has_one():
+    """Kites are real: some configurations have the mirror image across the hypotenuse, others the
+    rectangle partner, and each has exactly one of the two."""
+    info = summary(configuration_graph())
+    partners = info["hypotenuse_partners"]
+    assert partners["kite"] > 0 and partners["rectangle"] > 0
+    assert partners["kite"] + partners["rectangle"] == info["count"]

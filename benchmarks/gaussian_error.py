@@ -1,0 +1,53 @@
+"""The Gaussian-integration figures quoted in the README and docs/sampling.md, rerunnable.
+
+    python benchmarks/gaussian_error.py [--seeds 128] [--border-seeds 24]
+
+1. Optimised against centroid placement: MSE of the centred Gaussian (sigma 0.15) over the same
+   seeds at N = 1024, 4096, 16384, with uniform random's exact MSE Var(g)/N for the ratio.
+2. The border term: the spread of the centroid placement's estimate at N = 4096, 16384, 65536 for
+   sigma 0.15 and for sigma 0.08 (whose values at the square's edges are a million times smaller).
+"""
+
+import argparse
+import math
+
+import numpy as np
+
+from pinsym.integration import gaussian_integral
+from pinsym.sampler import sample
+
+
+def estimates(n, placement, seeds, sigma):
+    exact = gaussian_integral(sigma)
+    out = []
+    for seed in range(seeds):
+        p = sample(n, placement=placement, seed=seed)
+        out.append(np.exp(-((p - 0.5) ** 2).sum(axis=1) / (2 * sigma * sigma)).mean() - exact)
+    return np.array(out)
+
+
+def random_mse(n, sigma):
+    """Uniform random's exact MSE: Var(g) / n, with E[g^2] the integral of g(x)^2 = g at sigma/sqrt2."""
+    return (gaussian_integral(sigma / math.sqrt(2)) - gaussian_integral(sigma) ** 2) / n
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=128)
+    parser.add_argument("--border-seeds", type=int, default=24)
+    args = parser.parse_args()
+    print(f"| N | optimised (x below random) | centroid (x below random) | optimised / centroid MSE |  ({args.seeds} seeds)")
+    print("|---|---|---|---|")
+    for n in (1024, 4096, 16384):
+        mse = {p: float((estimates(n, p, args.seeds, 0.15) ** 2).mean()) for p in ("optimized", "centroid")}
+        r = random_mse(n, 0.15)
+        print(f"| {n} | {r / mse['optimized']:.3g} | {r / mse['centroid']:.3g} | {mse['optimized'] / mse['centroid']:.2f} |")
+    print(f"\nspread (std) of the centroid placement's estimate, {args.border_seeds} seeds")
+    print("| sigma | N = 4096 | N = 16384 | N = 65536 |\n|---|---|---|---|")
+    for sigma in (0.15, 0.08):
+        spreads = [estimates(n, "centroid", args.border_seeds, sigma).std() for n in (4096, 16384, 65536)]
+        print(f"| {sigma} | " + " | ".join(f"{s:.2g}" for s in spreads) + " |")
+
+
+if __name__ == "__main__":
+    main()
