@@ -43,6 +43,20 @@ def _fit(array: np.ndarray) -> np.ndarray:
     return array if bound < _INT64_SAFE // 64 else array.astype(object)
 
 
+def row_ids(table: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Ids for the rows of an integer table (equal rows, equal ids, in sorted order) and the index
+    of each id's first row: ``np.unique(axis=0)`` without its slow sort of row records."""
+    if len(table) == 0:
+        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
+    order = np.lexsort(table.T[::-1])
+    ordered = table[order]
+    new = np.ones(len(order), dtype=bool)
+    new[1:] = np.any(ordered[1:] != ordered[:-1], axis=1)
+    ids = np.empty(len(order), dtype=np.int64)
+    ids[order] = np.cumsum(new) - 1
+    return ids, order[new]
+
+
 def _unique_ids(keys: np.ndarray) -> np.ndarray:
     """Ids 0..k-1 with equal rows getting equal ids (rows of exact integers)."""
     if len(keys) == 0:
@@ -53,16 +67,7 @@ def _unique_ids(keys: np.ndarray) -> np.ndarray:
         if int(span[0]) * int(span[1]) < _INT64_SAFE:
             flat = (keys[:, 0] - lo[0]) * span[1] + (keys[:, 1] - lo[1])
             return np.unique(flat, return_inverse=True)[1].ravel()
-        # Rows in lexicographic order (what np.unique(axis=0) numbers by, but an int64 lexsort is
-        # about 5x faster than its sort of row records).
-        order = np.lexsort((keys[:, 1], keys[:, 0]))
-        ordered = keys[order]
-        new_row = np.empty(len(keys), dtype=bool)
-        new_row[0] = True
-        new_row[1:] = np.any(ordered[1:] != ordered[:-1], axis=1)
-        ids = np.empty(len(keys), dtype=np.int64)
-        ids[order] = np.cumsum(new_row) - 1
-        return ids
+        return row_ids(keys)[0]
     shifted = _fit(keys - keys.min(axis=0))  # a deep window spans little: int64 after a shift
     if shifted.dtype != object:
         return _unique_ids(shifted)

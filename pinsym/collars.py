@@ -17,6 +17,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from .backends import row_ids
 from .reader import read_patch
 
 __all__ = ["Collars", "collars", "collar_text", "configuration_collars"]
@@ -35,20 +36,6 @@ class Collars:
 
 def _cross(ax, ay, bx, by):
     return ax * by - ay * bx
-
-
-def row_ids(table: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Ids for the rows of an integer table (equal rows, equal ids, in sorted order) and the index
-    of each id's first row: ``np.unique(axis=0)`` without its slow structured sort."""
-    if len(table) == 0:
-        return np.zeros(0, dtype=np.int64), np.zeros(0, dtype=np.int64)
-    order = np.lexsort(table.T[::-1])
-    ordered = table[order]
-    new = np.ones(len(order), dtype=bool)
-    new[1:] = np.any(ordered[1:] != ordered[:-1], axis=1)
-    ids = np.empty(len(order), dtype=np.int64)
-    ids[order] = np.cumsum(new) - 1
-    return ids, order[new]
 
 
 def collars(patch, reading=None) -> Collars:
