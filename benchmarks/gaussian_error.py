@@ -2,8 +2,10 @@
 
     python benchmarks/gaussian_error.py [--seeds 128] [--border-seeds 24]
 
-1. Optimised against centroid placement: MSE of the centred Gaussian (sigma 0.15) over the same
-   seeds at N = 1024, 4096, 16384, with uniform random's exact MSE Var(g)/N for the ratio.
+1. The optimised, large-n and centroid placements: MSE of the centred Gaussian (sigma 0.15) over
+   the same seeds at N = 1024, 4096, 16384, with uniform random's exact MSE Var(g)/N for the ratio,
+   and large-n / optimised MSE with a 90 % bootstrap interval over the seeds (paired: the same seed
+   gives both placements the same rigid motion and patch).
 2. The border term: the spread of the centroid placement's estimate at N = 4096, 16384, 65536 for
    sigma 0.15 and for sigma 0.08 (whose values at the square's edges are a million times smaller).
 """
@@ -36,12 +38,19 @@ def main():
     parser.add_argument("--seeds", type=int, default=128)
     parser.add_argument("--border-seeds", type=int, default=24)
     args = parser.parse_args()
-    print(f"| N | optimised (x below random) | centroid (x below random) | optimised / centroid MSE |  ({args.seeds} seeds)")
-    print("|---|---|---|---|")
+    print(f"| N | optimised (x below random) | large-n | centroid | optimised / centroid MSE | "
+          f"large-n / optimised MSE (90 % interval) |  ({args.seeds} seeds)")
+    print("|---|---|---|---|---|---|")
+    rng = np.random.default_rng(0)
     for n in (1024, 4096, 16384):
-        mse = {p: float((estimates(n, p, args.seeds, 0.15) ** 2).mean()) for p in ("optimized", "centroid")}
+        sq = {p: estimates(n, p, args.seeds, 0.15) ** 2 for p in ("optimized", "large-n", "centroid")}
+        mse = {p: float(v.mean()) for p, v in sq.items()}
+        boot = rng.integers(0, args.seeds, (2000, args.seeds))
+        ratios = sq["large-n"][boot].mean(1) / sq["optimized"][boot].mean(1)
+        lo, hi = np.quantile(ratios, [0.05, 0.95])
         r = random_mse(n, 0.15)
-        print(f"| {n} | {r / mse['optimized']:.3g} | {r / mse['centroid']:.3g} | {mse['optimized'] / mse['centroid']:.2f} |")
+        print(f"| {n} | {r / mse['optimized']:.3g} | {r / mse['large-n']:.3g} | {r / mse['centroid']:.3g} | "
+              f"{mse['optimized'] / mse['centroid']:.2f} | {mse['large-n'] / mse['optimized']:.2f} ({lo:.2f}-{hi:.2f}) |")
     print(f"\nspread (std) of the centroid placement's estimate, {args.border_seeds} seeds")
     print("| sigma | N = 4096 | N = 16384 | N = 65536 |\n|---|---|---|---|")
     for sigma in (0.15, 0.08):

@@ -3,16 +3,18 @@ per-configuration offsets can lower them while keeping one point per tile, the 1
 the first-moment kernel (so the Gaussian error stays second order).
 
     python benchmarks/spike_placement.py mechanism            # spikes by orientation class; random offsets
-    python benchmarks/spike_placement.py optimise [--iterations 40] [--out spike.npy]
-    python benchmarks/spike_placement.py evaluate optimized|centroid|FILE.npy [--quick]
+    python benchmarks/spike_placement.py optimise [--iterations 150] [--set KEY=VALUE ...] [--out spike.npy]
+    python benchmarks/spike_placement.py evaluate optimized|large-n|centroid|FILE.npy [--quick]
 
-``optimise`` starts from the optimised placement and adds, to its loss (low band and radial excess at
-N = 4096, second-moment spread), a spike loss at large N: over 3 fixed patches of 65,536 tiles,
-``sum_k max(0, P(k) - tau N)^2 / (tau N)^2`` over 0.5 <= |k|/sqrt(N) <= 2.2 (tau = 0.003), with its
-exact gradient through the points by two type-2 non-uniform FFTs. Every step stays in the
-mirror-symmetric kernel of the first-moment map and inside the tiles. ``evaluate`` measures a
-placement on seeds it was not trained on: low band, radial peak and Gaussian MSE at 4096 (16 / 128
-seeds), the largest single-sample P/N at 65,536 (4 seeds), 262,144 (2) and 10^6 (1).
+``optimise`` is the large-n stage of ``pinsym placements`` (``LARGE_N_DEFAULTS``, any of them changed
+with ``--set``, e.g. ``--set second=300 mirror=0 spike_patches=3``): from the optimised placement, its
+loss (low band and radial excess at N = 4096, second-moment spread) plus a spike loss at large N
+(``pinsym.sampling.placements._SpikeLoss``: over fixed patches of 65,536 tiles,
+``sum_k max(0, P(k) - tau N)^2 / (tau N)^2`` over 0.5 <= |k|/sqrt(N) <= 2.2, with its exact gradient
+through the points by two type-2 non-uniform FFTs). Every step stays in the kernel of the
+first-moment map and inside the tiles. ``evaluate`` measures a placement on seeds it was not trained
+on: low band, radial peak and Gaussian MSE at 4096 (16 / 512 seeds), the largest single-sample P/N at
+65,536 (8 seeds), 262,144 (4) and 10^6 (2).
 """
 
 import argparse
@@ -20,7 +22,6 @@ import math
 import sys
 import time
 
-import finufft
 import numpy as np
 
 from pinsym.analysis import spectrum as sp
@@ -32,67 +33,21 @@ from pinsym.sampling.sampler import load_tiling, patch, sample
 
 
 
-class SpikeLoss:
-    """The large-N spike loss over fixed patches and its exact gradient in the offsets."""
-
-    def __init__(self, tiling, n, patches, seed, tau):
-        self.tiles = [patch(tiling, n, seed=seed + i) for i in range(patches)]
-        self.tau, self.count = tau, tiling.count
-    def __call__(self, o):
-        loss, grad, top = 0.0, np.zeros_like(o), []
-        for lin, off, cfg in self.tiles:
-            x = np.einsum("nab,nb->na", lin, o[cfg]) + off
-            inside = ((x >= 0) & (x < 1)).all(axis=1)
-            xi, li, ci = x[inside], lin[inside], cfg[inside]
-            m = len(xi); K = sp.box_radius(m)
-            y2, x2 = 2*np.pi*xi[:, 1], 2*np.pi*xi[:, 0]
-            amp = finufft.nufft2d1(y2, x2, np.ones(m, complex), (2*K+1, 2*K+1), eps=1e-7, isign=-1, upsampfac=1.25)
-            P = np.abs(amp)**2 / m
-            k = np.arange(-K, K+1); KX, KY = np.meshgrid(k, k); R = np.hypot(KX, KY)
-            band = (R >= 0.5*math.sqrt(m)) & (R <= 2.2*math.sqrt(m))
-            thr = self.tau * m
-            ex = np.where(band, np.maximum(P - thr, 0), 0)
-            loss += float((ex**2).sum()) / thr**2
-            top.append(float(np.where(band, P, 0).max()) / m)
-            w = 2 * ex / thr**2
-            f = w * np.conj(amp)
-            gx = finufft.nufft2d2(y2, x2, f * KX, eps=1e-7, isign=-1, upsampfac=1.25)
-            gy = finufft.nufft2d2(y2, x2, f * KY, eps=1e-7, isign=-1, upsampfac=1.25)
-            gxy = (4*np.pi/m) * np.column_stack([np.imag(gx), np.imag(gy)])
-            local = np.einsum("nba,nb->na", li, gxy)
-            for j in range(2):
-                grad[:, j] += np.bincount(ci, local[:, j], minlength=self.count)
-        t = len(self.tiles)
-        return loss / t, grad / t, top
-
-def optimise(t, z0=None, power=1, iters=60, rate=0.015, spike=1.0, second=300.0, alpha=30.0, tau_s=0.003, nbig=65536, pbig=3, margin=0.02, log=True):
-    kernel = pl.moment_kernel(t, power, True)
-    K = np.array(kernel.tolist(), dtype=float).reshape(2 * t.count, -1)
-    K, _ = np.linalg.qr(K)
-    g = np.array(placement_offsets(t, "centroid"))
-    W, w0 = pl._barycentric(t)
-    small = pl._SpectralLoss(t, 4096, 4, 1000, 2.5, alpha, 0.0)
-    moments = pl._SecondMoments(t, 3)
-    big = SpikeLoss(t, nbig, pbig, 2000, tau_s)
-    z = np.zeros(K.shape[1]) if z0 is None else K.T @ (z0 - g).ravel()
-    m1, m2 = np.zeros_like(z), np.zeros_like(z)
-    offsets = lambda z: g + (K @ z).reshape(-1, 2)
-    D = np.einsum("cjd,jk->ckd", K.reshape(t.count, 2, -1), W).reshape(3 * t.count, -1)
-    for it in range(iters):
-        o = offsets(z)
-        l1, g1, prof = small(o)
-        p2, g2 = moments(o)
-        l3, g3, top = big(o)
-        loss, grad = l1 + second * p2 + spike * l3, g1 + second * g2 + spike * g3
-        gz = K.T @ grad.ravel()
-        m1 = 0.9 * m1 + 0.1 * gz; m2 = 0.999 * m2 + 0.001 * gz * gz
-        step = -rate * (m1 / (1 - 0.9 ** (it + 1))) / (np.sqrt(m2 / (1 - 0.999 ** (it + 1))) + 1e-12)
-        z = np.round(pl._feasible_step(z, step, D, w0.reshape(1, 3) + g @ W, margin), 12)
-        if log:
-            lb, pk = small.summary(prof)
-            print(f"step {it:3d}: N = 4096 loss {l1:.4f} (low band {lb:.3f}, peak {pk:.2f}), second moments "
-                  f"{p2:.4f}, spike loss {l3:.3f}, largest P/N per patch {np.round(top, 4)}", flush=True)
-    return offsets(z)
+def optimise(t, start, iterations, **overrides):
+    """The large-n stage of ``pinsym placements`` (``moment_refine`` with the spike loss) from
+    ``start``, with ``LARGE_N_DEFAULTS`` overridden by ``overrides``; prints every step."""
+    p = {**pl.LARGE_N_DEFAULTS, **overrides, "iterations": iterations}
+    history = []
+    o = pl.moment_refine(t, kernel_power=p["kernel_power"], mirror=p["mirror"], moment_iterations=p["iterations"],
+                         spectral_points=p["points"], spectral_patches=p["patches"], spectral_seed=p["seed"],
+                         tau=p["tau"], alpha=p["alpha"], smooth=p["smooth"], second=p["second"],
+                         second_levels=p["second_levels"], rate=p["rate"], margin=p["margin"], start=start,
+                         spike=p["spike"], spike_points=p["spike_points"], spike_patches=p["spike_patches"],
+                         spike_seed=p["spike_seed"], spike_tau=p["spike_tau"], history=history)
+    for it, (loss, low, peak, top) in enumerate(history):
+        print(f"step {it:3d}: loss {loss:.4f}, N = 4096 low band {low:.3f}, peak {peak:.2f}; "
+              f"largest P/N over the spike patches {top:.4f}")
+    return o
 
 
 def evaluate(t, o, quick=False):
@@ -104,10 +59,10 @@ def evaluate(t, o, quick=False):
           f"{np.mean(r['max_over_n']):.4f}", flush=True)
     gi = gaussian_integral()
     err = [np.exp(-((p - 0.5) ** 2).sum(1) / (2 * 0.15**2)).mean() - gi
-           for p in (sample(4096, placement=o, seed=s) for s in range(128))]
+           for p in (sample(4096, placement=o, seed=s) for s in range(512))]
     print(f"N = 4,096: Gaussian MSE {np.mean(np.square(err)):.3e} "
-          f"({gaussian_variance() / 4096 / np.mean(np.square(err)):.3g}x below random; 128 seeds)", flush=True)
-    for n, seeds in ((65536, 4), (262144, 2), (1000000, 1))[: 2 if quick else 3]:
+          f"({gaussian_variance() / 4096 / np.mean(np.square(err)):.3g}x below random; 512 seeds)", flush=True)
+    for n, seeds in ((65536, 8), (262144, 4), (1000000, 2))[: 2 if quick else 3]:
         m = sp.SpectrumMeasures(n)
         for s in range(seeds):
             m.add(sample(n, placement=o, seed=300 + s))
@@ -175,7 +130,8 @@ if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("what", choices=("mechanism", "optimise", "evaluate"))
     ap.add_argument("placement", nargs="?", default="optimized")
-    ap.add_argument("--iterations", type=int, default=40)
+    ap.add_argument("--iterations", type=int, default=pl.LARGE_N_DEFAULTS["iterations"])
+    ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="optimise: change a LARGE_N_DEFAULTS entry")
     ap.add_argument("--out", default="spike.npy")
     ap.add_argument("--quick", action="store_true", help="evaluate: skip N = 10^6")
     a = ap.parse_args()
@@ -184,7 +140,14 @@ if __name__ == "__main__":
     if a.what == "mechanism":
         mechanism(t)
     elif a.what == "optimise":
-        o = optimise(t, z0=placement_offsets(t, "optimized"), iters=a.iterations)
+        overrides = {}
+        for item in a.set:
+            key, _, value = item.partition("=")
+            if key not in pl.LARGE_N_DEFAULTS:
+                sys.exit(f"--set {key}: not a LARGE_N_DEFAULTS key ({', '.join(pl.LARGE_N_DEFAULTS)})")
+            kind = type(pl.LARGE_N_DEFAULTS[key])
+            overrides[key] = bool(int(value)) if kind is bool else kind(value)
+        o = optimise(t, placement_offsets(t, "optimized"), a.iterations, **overrides)
         np.save(a.out, o)
         print(f"wrote {a.out}")
     else:

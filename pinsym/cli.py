@@ -308,7 +308,9 @@ def _cmd_placements(args) -> int:
         raise ValueError(f"-o {_shorten(output)} is a table file, not a placements file")
     params = {k: v for k, v in (("iterations", args.iterations), ("points", args.points),
                                 ("patches", args.patches)) if v is not None}
-    print(placements_command(table=args.table, output=args.output, **params)["message"])
+    large_n = {k: v for k, v in (("iterations", args.large_n_iterations), ("spike_points", args.spike_points),
+                                 ("spike_patches", args.spike_patches)) if v is not None}
+    print(placements_command(table=args.table, output=args.output, large_n=large_n, **params)["message"])
     return 0
 
 
@@ -367,7 +369,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--density", help="greyscale PNG: brighter is denser (see --invert)")
     p.add_argument("--invert", action="store_true", help="darker is denser")
     p.add_argument("--window", nargs=4, type=_unit, metavar=("X0", "Y0", "X1", "Y1"), help="inside the unit square")
-    p.add_argument("--placement", default="optimized", help="optimized, centroid, fixed-point or vertex")
+    p.add_argument("--placement", default="optimized", help="optimized, large-n, centroid, fixed-point or vertex")
     p.add_argument("-o", "--output", help="output file: .txt (one point per line), .csv or .npy")
     p.add_argument("--tiling", help="sample another system's table: a name (tables/<name>/) or a table path")
     p.set_defaults(run=_cmd_sample)
@@ -378,6 +380,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--iterations", type=_whole("--iterations", 1), help="optimisation steps (default 80)")
     p.add_argument("--points", type=_whole("--points", 1), help="tiles per training patch (default 4096)")
     p.add_argument("--patches", type=_whole("--patches", 1), help="training patches (default 4)")
+    p.add_argument("--large-n-iterations", type=_whole("--large-n-iterations", 0),
+                   help="large-n: further steps against single-sample spikes (default 100)")
+    p.add_argument("--spike-points", type=_whole("--spike-points", 16), help="large-n: tiles per spike patch (default 65536)")
+    p.add_argument("--spike-patches", type=_whole("--spike-patches", 1), help="large-n: spike patches (default 8)")
     p.set_defaults(run=_cmd_placements)
 
     p = sub.add_parser("spectrum", help="Figure 2: point set, averaged power spectrum and radial profile per placement")

@@ -15,7 +15,8 @@ from pinsym.sampling.offsets import DEFAULT_PLACEMENTS
 from pinsym.analysis.plots import measure
 from pinsym.sampling.sampler import DEFAULT_TABLE, chirality_table, sample, tiling_from_table
 
-TINY = {"points": 256, "patches": 1, "iterations": 3}
+TINY = {"points": 256, "patches": 1, "iterations": 3,
+        "large_n": {"points": 256, "patches": 1, "iterations": 2, "spike_points": 1024, "spike_patches": 1}}
 HAS_REAL = os.path.isfile(DEFAULT_TABLE) and os.path.isfile(DEFAULT_PLACEMENTS)
 
 
@@ -24,10 +25,13 @@ def test_regeneration_is_byte_identical_on_a_tiny_configuration(tmp_path):
     ra = pl.placements_command(table=chirality_table(), output=a, **TINY)
     pl.placements_command(table=chirality_table(), output=b, **TINY)
     assert a.read_bytes() == b.read_bytes()
-    assert "3 spectral steps" in ra["message"]
+    assert "3 spectral steps" in ra["message"] and "large-n: 2 more steps" in ra["message"]
     doc = json.loads(a.read_text())
     conv = doc["placements"]["optimized"]["convergence"]
     assert len(conv["loss_low_band_peak"]) == 3 and conv["kernel_dimension"] == ra["kernel"]
+    big = doc["placements"]["large-n"]
+    assert len(big["convergence"]["loss_low_band_peak_largest"]) == 2
+    assert big["parameters"]["spike_points"] == 1024 and not big["exact"]
     # every innermost list on one line (one configuration per line), no bare scalar lines
     import re
 
@@ -35,7 +39,7 @@ def test_regeneration_is_byte_identical_on_a_tiny_configuration(tmp_path):
 
 
 def test_unknown_parameter_is_refused(tmp_path):
-    with pytest.raises(ValueError, match="unknown optimisation parameter"):
+    with pytest.raises(ValueError, match="unknown optimized optimisation parameter"):
         pl.placements_command(table=chirality_table(), output=tmp_path / "x.json", bogus=1)
 
 
@@ -148,3 +152,38 @@ def test_second_moment_penalty_gradient_matches_finite_differences():
         e[c, j] = 1e-6
         fd = (penalty(d + e)[0] - penalty(d - e)[0]) / 2e-6
         assert math.isclose(fd, grad[c, j], rel_tol=1e-5, abs_tol=1e-9)
+
+
+@pytest.mark.skipif(not HAS_REAL, reason="real table or placements not generated")
+def test_committed_large_n_placement_is_in_the_kernel_and_inside_its_tiles():
+    from pinsym.sampling.sampler import load_tiling
+
+    t = load_tiling()
+    o = pl.placement_offsets(t, "large-n")
+    assert all(_supertile_moment_error(t, o, j) < 1e-7 for j in (1, 2, 3))
+    assert np.abs(o - pl.placement_offsets(t, "optimized")).max() > 1e-3
+    W, w0 = pl._barycentric(t)
+    assert (o @ W + w0 >= pl.LARGE_N_DEFAULTS["margin"] - 1e-9).all()
+
+
+@pytest.mark.skipif(not HAS_REAL, reason="real table or placements not generated")
+def test_large_n_placement_lowers_single_sample_spikes_at_65536_points():
+    from pinsym.analysis.spectrum import SpectrumMeasures
+
+    largest = {}
+    for name in ("optimized", "large-n"):
+        m = SpectrumMeasures(65536)
+        for seed in (21, 22):
+            m.add(sample(65536, placement=name, seed=seed))
+        largest[name] = max(m.result()["max_over_n"])
+    assert largest["large-n"] < 0.006 < largest["optimized"]
+
+
+def test_unknown_large_n_parameter_and_impossible_spike_patches_are_refused(tmp_path):
+    with pytest.raises(ValueError, match="unknown large-n optimisation parameter"):
+        pl.placements_command(table=chirality_table(), output=tmp_path / "x.json", large_n={"bogus": 1})
+    with pytest.raises(ValueError, match="GiB"):
+        pl.check_placements_cost(4096, 4, 10, spike_points=10**13, spike_patches=8)
+    with pytest.raises(ValueError, match="hours"):
+        pl.check_placements_cost(4096, 4, 10**6, spike_points=65536, spike_patches=8)
+    assert not (tmp_path / "x.json").exists()

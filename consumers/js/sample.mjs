@@ -16,7 +16,7 @@ import { loadTable, loadPlacements, rat, mul, sub, add, TableError } from "./pin
 
 const HERE = dirname(fileURLToPath(import.meta.url));
 export const DEFAULT_TABLES = join(HERE, "..", "..", "tables");
-export const PLACEMENTS = ["optimized", "centroid", "fixed-point", "vertex"];
+export const PLACEMENTS = ["optimized", "large-n", "centroid", "fixed-point", "vertex"];
 
 // ---------------------------------------------------------------------------------------------
 // Exact rationals <-> doubles (§1).
@@ -159,10 +159,11 @@ function loadModel(tablesDir) {
 function offsetsFor(model, name) {
   const { table, count, tablesDir } = model;
   const { prototile: P, maps } = table.exact;
-  if (name === "optimized") {
+  if (name === "optimized" || name === "large-n") {
     loadPlacements(join(tablesDir, "placements.json"), table); // refuses another table's offsets
     const doc = JSON.parse(readFileSync(join(tablesDir, "placements.json"), "utf-8"));
-    return doc.placements.optimized.offsets.map(([x, y]) => [Number(x), Number(y)]);
+    if (!doc.placements[name]) throw new RangeError(`placements.json has no ${name} placement`);
+    return doc.placements[name].offsets.map(([x, y]) => [Number(x), Number(y)]);
   }
   let point;
   if (name === "centroid") point = [0, 1].map((i) => mul(add(add(P.A[i], P.B[i]), P.C[i]), [1n, 3n]));

@@ -24,7 +24,7 @@ from ..progress import progress
 __all__ = ["realisations", "measure", "figure2", "single_sample_figure", "spectrum_command",
            "plot_integration_error", "gaussian_variance"]
 
-FIGURE_PLACEMENTS = ("centroid", "fixed-point", "vertex", "optimized")
+FIGURE_PLACEMENTS = ("centroid", "fixed-point", "vertex", "optimized", "large-n")
 REFERENCES = ("random", "jittered")
 
 
@@ -247,7 +247,8 @@ def spectrum_command(n: int = 4096, *, seeds: int = 32, placement: str = "all", 
 MARKERS = {"random": ("k", "o", "-"), "jittered": ("C1", "s", "-"), "sobol": ("C2", "^", "-"),
            "halton": ("C4", "v", "-"), "poisson-disk": ("C5", "D", "-"),
            "pinwheel-optimized": ("C3", "*", "-"), "pinwheel-centroid": ("C0", "o", "--"),
-           "pinwheel-fixed-point": ("C9", "x", "--"), "pinwheel-vertex": ("C7", "+", "--")}
+           "pinwheel-fixed-point": ("C9", "x", "--"), "pinwheel-vertex": ("C7", "+", "--"),
+           "pinwheel-large-n": ("C6", "P", "-")}
 
 
 def plot_integration_error(study: dict, path) -> None:

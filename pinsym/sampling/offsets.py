@@ -10,7 +10,8 @@ configuration (the paper's Figure 2):
   tile's point is also its child's point, so every level's points contain the coarser level's;
 - ``vertex``: the corner ``VERTEX`` of the prototile.
 
-``optimized`` is read from ``tables/placements.json``, which ``pinsym.sampling.placements`` computes. This
+``optimized`` (blue noise at N ~ 4096) and ``large-n`` (low single-sample spikes at 10^5-10^6 points)
+are read from ``tables/placements.json``, which ``pinsym.sampling.placements`` computes. This
 module comes before the sampler, which only reads offsets.
 
 >>> from pinsym.sampling.sampler import chirality_table, tiling_from_table
@@ -28,10 +29,11 @@ import numpy as np
 
 from ..tables.shipped import shipped_file
 
-__all__ = ["PLACEMENTS", "SCHEMA", "FIXED_POINT_CHILD", "VERTEX", "DEFAULT_PLACEMENTS", "exact_offsets",
+__all__ = ["PLACEMENTS", "OPTIMISED", "SCHEMA", "FIXED_POINT_CHILD", "VERTEX", "DEFAULT_PLACEMENTS", "exact_offsets",
            "placement_offsets"]
 
-PLACEMENTS = ("optimized", "centroid", "fixed-point", "vertex")
+PLACEMENTS = ("optimized", "large-n", "centroid", "fixed-point", "vertex")
+OPTIMISED = ("optimized", "large-n")  # read from placements.json; the others are exact rules
 SCHEMA = "pinsym.placements/1"
 FIXED_POINT_CHILD = 2  # c3: its fixed point (3/2, 1/2) is inside the prototile
 VERTEX = "A"
@@ -72,12 +74,12 @@ def _read_document(path) -> dict:
 def placement_offsets(tiling, name: str, path=None) -> np.ndarray:
     """The ``(count, 2)`` float offsets of a named placement for ``tiling``.
 
-    ``optimized`` is read from ``tables/placements.json`` (or ``path``), which must have been
-    computed for this very table (its digest is checked).
+    ``optimized`` and ``large-n`` are read from ``tables/placements.json`` (or ``path``), which must
+    have been computed for this very table (its digest is checked).
     """
     if name not in PLACEMENTS:
         raise ValueError(f"unknown placement {name!r}; choose one of {', '.join(PLACEMENTS)}")
-    if name != "optimized":
+    if name not in OPTIMISED:
         return np.array([[float(v) for v in p] for p in exact_offsets(tiling, name)])
     path = os.fspath(path or DEFAULT_PLACEMENTS)
     if not os.path.isfile(path):
@@ -85,5 +87,7 @@ def placement_offsets(tiling, name: str, path=None) -> np.ndarray:
     doc = _read_document(path)
     if doc.get("table_digest") != tiling.digest:
         raise ValueError(f"{path} was computed for another table; run `pinsym placements`")
-    return np.array([[float(v) for v in p] for p in doc["placements"]["optimized"]["offsets"]])
+    if name not in doc.get("placements", {}):
+        raise ValueError(f"{path} has no {name} placement; run `pinsym placements`")
+    return np.array([[float(v) for v in p] for p in doc["placements"][name]["offsets"]])
 

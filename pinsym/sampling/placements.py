@@ -1,4 +1,4 @@
-"""The optimised placement: per-configuration offsets ``o_c = g + delta_c`` (g the centroid),
+"""The optimised placements: per-configuration offsets ``o_c = g + delta_c`` (g the centroid),
 computed here and written to ``tables/placements.json`` by ``placements_command`` (byte-identical
 on rerun). The fixed placements, and reading any placement's offsets, are ``pinsym.sampling.offsets``.
 
@@ -32,6 +32,11 @@ of its tile stops at the boundary (barycentric weight ``margin``) and slides alo
 (``_feasible_step``), so every iterate stays in the kernel and in the tiles. z is rounded to 1e-12
 after every step so that reruns agree to the 10 digits written.
 
+The large-n placement (issue 14) continues from the optimised offsets in the full kernel (mirror images
+free, 76 dimensions) with ``_SpikeLoss`` added: a single sample's spikes at 10^5-10^6 points, which the
+averaged N = 4096 loss cannot see, fall from 0.02-0.03 N to 0.003-0.005 N, with a second-moment weight
+high enough (30,000) that the Gaussian error stays level with the optimised placement's.
+
 Lloyd relaxation (the first construction tried, see docs/sampling.md) is the wrong objective for
 the radial peak: the peak sits at |k| = sqrt(N), sqrt(2N), 2 sqrt(N), the rings of the square
 lattice of pinwheel tiles paired into 1 x 2 rectangles, and Lloyd drives points towards it (tied
@@ -60,6 +65,7 @@ __all__ = [
     "moment_kernel",
     "moment_refine",
     "MOMENT_DEFAULTS",
+    "LARGE_N_DEFAULTS",
     "placements_document",
     "placements_command",
 ]
@@ -68,6 +74,11 @@ OUTPUT = os.path.join("tables", "placements.json")  # a checkout's tables/; the 
 MOMENT_DEFAULTS = {"kernel_power": 1, "mirror": True, "iterations": 80, "points": 4096, "patches": 4,
                    "seed": 1000, "tau": 2.5, "alpha": 30.0, "smooth": 0.0, "second": 300.0,
                    "second_levels": 3, "rate": 0.015, "margin": 0.02}
+# large-n: from the optimised placement, with the large-N spike loss added (issue 14)
+LARGE_N_DEFAULTS = {"kernel_power": 1, "mirror": False, "iterations": 150, "points": 4096, "patches": 4,
+                    "seed": 1000, "tau": 2.5, "alpha": 60.0, "smooth": 0.0, "second": 30000.0,
+                    "second_levels": 3, "rate": 0.015, "margin": 0.02, "spike": 1.0, "spike_points": 65536,
+                    "spike_patches": 8, "spike_seed": 2000, "spike_tau": 0.0025}
 
 
 class _SpectralLoss:
@@ -261,6 +272,55 @@ class _SecondMoments:
         return loss / self.scale, grad / self.scale
 
 
+class _SpikeLoss:
+    """The large-N spike loss over fixed patches and its exact gradient in the offsets.
+
+    A single sample's periodogram has spikes that stay a fixed fraction of N as N grows (the few
+    orientation classes of a finite pinwheel patch each form near-lattices), which the N = 4096
+    spectral loss cannot see. So, over ``patches`` fixed patches of ``points`` tiles:
+    ``sum_k max(0, P(k) - tau m)^2 / (tau m)^2`` over ``0.5 <= |k| / sqrt(m) <= 2.2`` (m the points
+    in the square), its gradient through every point by two type-2 non-uniform FFTs. finufft runs
+    on one thread, so that the sums, and so the written offsets, do not depend on the scheduling.
+    """
+
+    def __init__(self, tiling, points, patches, seed, tau):
+        self.count, self.tau = tiling.count, tau
+        self.tiles = [patch(tiling, points, seed=seed + i) for i in range(patches)]
+
+    def __call__(self, o):
+        """``(loss, gradient (count, 2), largest P/N per patch)`` at offsets ``o``."""
+        import finufft
+
+        opts = {"eps": 1e-7, "isign": -1, "upsampfac": 1.25, "nthreads": 1}
+        loss, grad, top = 0.0, np.zeros_like(o), []
+        for lin, off, cfg in self.tiles:
+            x = np.einsum("nab,nb->na", lin, o[cfg]) + off
+            inside = ((x >= 0) & (x < 1)).all(axis=1)
+            xi, li, ci = x[inside], lin[inside], cfg[inside]
+            m = len(xi)
+            half = int(math.ceil(2.2 * math.sqrt(m)))
+            y2, x2 = 2 * np.pi * xi[:, 1], 2 * np.pi * xi[:, 0]
+            amp = finufft.nufft2d1(y2, x2, np.ones(m, complex), (2 * half + 1, 2 * half + 1), **opts)
+            power = np.abs(amp) ** 2 / m
+            k = np.arange(-half, half + 1)
+            kx, ky = np.meshgrid(k, k)
+            radius = np.hypot(kx, ky)
+            band = (radius >= 0.5 * math.sqrt(m)) & (radius <= 2.2 * math.sqrt(m))
+            threshold = self.tau * m
+            excess = np.where(band, np.maximum(power - threshold, 0.0), 0.0)
+            loss += float((excess**2).sum()) / threshold**2
+            top.append(float(np.where(band, power, 0.0).max()) / m)
+            g = (2.0 * excess / threshold**2) * np.conj(amp)
+            gx = finufft.nufft2d2(y2, x2, g * kx, **opts)
+            gy = finufft.nufft2d2(y2, x2, g * ky, **opts)
+            gxy = (4.0 * np.pi / m) * np.column_stack([np.imag(gx), np.imag(gy)])
+            local = np.einsum("nba,nb->na", li, gxy)
+            for j in range(2):
+                grad[:, j] += np.bincount(ci, local[:, j], minlength=self.count)
+        t = len(self.tiles)
+        return loss / t, grad / t, top
+
+
 def _feasible_step(z, step, D, base, margin):
     """``z + step`` kept inside ``base + D z >= margin`` (every point in its tile): the step goes to
     the first constraint it meets, then its remainder is projected onto the face (components that
@@ -287,16 +347,20 @@ def _feasible_step(z, step, D, base, margin):
 
 def moment_refine(tiling: Tiling, *, kernel_power=1, mirror=True, moment_iterations=120, spectral_points=4096,
                   spectral_patches=4, spectral_seed=1000, tau=2.5, alpha=30.0, smooth=0.0, rate=0.01,
-                  margin=0.02, second=0.0, second_levels=3, history=None, dims=None) -> np.ndarray:
-    """The optimised placement: offsets ``g + K z`` with the columns of K an orthonormal basis of
+                  margin=0.02, second=0.0, second_levels=3, start=None, spike=0.0, spike_points=65536,
+                  spike_patches=8, spike_seed=2000, spike_tau=0.0025, history=None, dims=None,
+                  label="optimising") -> np.ndarray:
+    """The optimised placements: offsets ``g + K z`` with the columns of K an orthonormal basis of
     ``ker A^kernel_power`` (``moment_kernel``) and z optimised by Adam against the spectral loss
-    (``_SpectralLoss``), starting from the centroid (z = 0). Every step stays inside the prototile
-    (barycentric weights >= ``margin``): a step that would leave it is shortened to the boundary.
+    (``_SpectralLoss``), plus ``second`` times the second-moment spread (``_SecondMoments``) and
+    ``spike`` times the large-N spike loss (``_SpikeLoss``), from the centroid (z = 0) or from the
+    projection of ``start`` onto the kernel. Every step stays inside the prototile (barycentric
+    weights >= ``margin``): a step that would leave it is shortened to the boundary.
 
     Since every iterate lies in the kernel, every supertile of level >= ``kernel_power`` keeps the
     centroid's exact first moment whatever the optimiser does; only the spectrum is optimised.
-    ``history`` receives ``(loss, low band, radial peak)`` per step; ``dims``, if a dict, receives the
-    kernel's dimension. Deterministic.
+    ``history`` receives ``(loss, low band, radial peak[, largest P/N over the spike patches])`` per
+    step; ``dims``, if a dict, receives the kernel's dimension. Deterministic.
     """
     kernel = moment_kernel(tiling, kernel_power, mirror)
     K = np.array(kernel.tolist(), dtype=float).reshape(2 * tiling.count, -1)
@@ -308,23 +372,27 @@ def moment_refine(tiling: Tiling, *, kernel_power=1, mirror=True, moment_iterati
     W, w0 = _barycentric(tiling)
     objective = _SpectralLoss(tiling, spectral_points, spectral_patches, spectral_seed, tau, alpha, smooth)
     moments = _SecondMoments(tiling, second_levels) if second else None
-    z = np.zeros(K.shape[1])
+    spikes = _SpikeLoss(tiling, spike_points, spike_patches, spike_seed, spike_tau) if spike else None
+    z = np.zeros(K.shape[1]) if start is None else np.round(K.T @ (np.asarray(start) - g).ravel(), 12)
     m1, m2 = np.zeros_like(z), np.zeros_like(z)
     offsets = lambda z: g + (K @ z).reshape(-1, 2)
     # barycentric weights as an affine map of z: w = (g @ W + w0) + D z, D (3 count, dim)
     D = np.einsum("cjd,jk->ckd", K.reshape(tiling.count, 2, -1), W).reshape(3 * tiling.count, -1)
-    for it in progress(range(moment_iterations), "optimising"):
+    for it in progress(range(moment_iterations), label):
         loss, grad, profile = objective(offsets(z))
         if moments is not None:
             p2, g2 = moments(offsets(z))
             loss, grad = loss + second * p2, grad + second * g2
+        if spikes is not None:
+            p3, g3, top = spikes(offsets(z))
+            loss, grad = loss + spike * p3, grad + spike * g3
         gz = K.T @ grad.ravel()
         m1 = 0.9 * m1 + 0.1 * gz
         m2 = 0.999 * m2 + 0.001 * gz * gz
         step = -rate * (m1 / (1 - 0.9 ** (it + 1))) / (np.sqrt(m2 / (1 - 0.999 ** (it + 1))) + 1e-12)
         z = np.round(_feasible_step(z, step, D, w0.reshape(1, 3) + g @ W, margin), 12)
         if history is not None:
-            history.append((loss, *objective.summary(profile)))
+            history.append((loss, *objective.summary(profile), *((max(top),) if spikes is not None else ())))
     return offsets(z)
 
 
@@ -332,10 +400,10 @@ def _exact_text(v: Fraction) -> str:
     return str(v.numerator) if v.denominator == 1 else f"{v.numerator}/{v.denominator}"
 
 
-def placements_document(tiling: Tiling, optimized: np.ndarray, parameters: dict,
-                        convergence: dict | None = None) -> dict:
+def placements_document(tiling: Tiling, optimized: dict) -> dict:
     """The ``pinsym.placements/1`` document: every placement's offsets, exact where exact, and for
-    the optimised one its parameters and convergence record."""
+    each optimised one (``optimized``: name -> (offsets, parameters, convergence)) its parameters and
+    convergence record."""
     doc = {"schema": SCHEMA, "table_digest": tiling.digest, "count": tiling.count,
            "coordinates": "prototile frame A(2,0) B(2,1) C(0,0); offsets[i] is configuration i's",
            "placements": {}}
@@ -349,18 +417,24 @@ def placements_document(tiling: Tiling, optimized: np.ndarray, parameters: dict,
             "rule": rule, "exact": True,
             "offsets": [[_exact_text(v) for v in p] for p in exact_offsets(tiling, name)],
         }
-    doc["placements"]["optimized"] = {
-        "rule": "centroid plus a displacement delta in the mirror-symmetric kernel of the exact "
-                "first-moment map A (pinsym.sampling.placements.moment_matrix): every supertile of level >= 1 "
-                "keeps its centroid's first moment; delta = K z with z by Adam on a spectral loss (low "
-                "band plus radial-profile excess over tau, plus a supertiles' second-moment penalty), "
-                "kept inside the prototile (pinsym.sampling.placements.moment_refine)",
-        "exact": False, "parameters": parameters,
-        "offsets": [[f"{v:.10f}" for v in p] for p in optimized],
-    }
-    if convergence is not None:
-        doc["placements"]["optimized"]["convergence"] = convergence
+    for name, (offsets, parameters, convergence) in optimized.items():
+        doc["placements"][name] = {"rule": OPTIMISED_RULES[name], "exact": False, "parameters": parameters,
+                                   "offsets": [[f"{v:.10f}" for v in p] for p in offsets],
+                                   "convergence": convergence}
     return doc
+
+
+OPTIMISED_RULES = {
+    "optimized": "centroid plus a displacement delta in the mirror-symmetric kernel of the exact first-moment "
+                 "map A (pinsym.sampling.placements.moment_matrix): every supertile of level >= 1 keeps its "
+                 "centroid's first moment; delta = K z with z by Adam on a spectral loss (low band plus "
+                 "radial-profile excess over tau, plus a supertiles' second-moment penalty), kept inside the "
+                 "prototile (pinsym.sampling.placements.moment_refine)",
+    "large-n": "the optimized placement's construction continued from its offsets in the kernel of A (mirror "
+               "images free if mirror is false), with a large-N spike loss added: over spike_patches patches "
+               "of spike_points tiles, the excess of single-sample P(k) over spike_tau N for 0.5 <= |k|/sqrt(N) "
+               "<= 2.2 (pinsym.sampling.placements._SpikeLoss)",
+}
 
 
 def _compact_json(doc) -> str:
@@ -373,71 +447,96 @@ def _compact_json(doc) -> str:
 MIN_POINTS = 16  # the loss needs frequencies 1 <= |k| < sqrt(points)/2, and a few of them
 MAX_SECONDS = 86400  # the longest optimisation accepted, estimated for the reference machine
 _SECONDS_PER_STEP = 2.5  # one Adam step over one 4096-point patch (the O(points^2) spectrum), measured
+_SPIKE_SECONDS_PER_STEP = 1.0  # one step's spike loss over one 65,536-point patch (three NUFFTs), measured
 
 
-def check_placements_cost(points, patches, iterations) -> None:
+def check_placements_cost(points, patches, iterations, spike_points=0, spike_patches=0) -> None:
     """Refuse (ValueError, one line, with the estimate) an optimisation whose arrays cannot fit in
     memory or that would run for more than a day, before any work: the spectrum of a patch of
     ``points`` tiles holds two ``(4 sqrt(points)) x points`` complex arrays, and a step costs
-    ``points^2`` per patch."""
-    for name, value, low in (("points", points, MIN_POINTS), ("patches", patches, 1), ("iterations", iterations, 0)):
+    ``points^2`` per patch; a spike patch of ``spike_points`` tiles holds a few ``(4.4 sqrt(m))^2``
+    complex grids and costs ``m log m`` a step."""
+    for name, value, low in (("points", points, MIN_POINTS), ("patches", patches, 1), ("iterations", iterations, 0),
+                             ("spike_points", spike_points, 0), ("spike_patches", spike_patches, 0)):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
             raise TypeError(f"{name} must be a whole number, got {value!r}"[:120])
         if value < low:
             raise ValueError(f"{name} must be >= {low}, got {value}"
                              + (" (the loss needs frequencies 1 <= |k| < sqrt(points)/2)" if name == "points" else ""))
+    if spike_patches and spike_points < MIN_POINTS:
+        raise ValueError(f"spike_points must be >= {MIN_POINTS}, got {spike_points}")
     k = 4 * math.sqrt(points) + 3
     need = 3 * k * points * 16 + k * k * 16 + patches * points * 200.0
+    need += spike_patches * spike_points * 200.0 + 8 * (4.4 * math.sqrt(spike_points) + 3) ** 2 * 16
     budget = memory_budget()
     if need > budget:
-        raise ValueError(f"{points:,} points in {patches:,} patches would need about {need / 2**30:,.1f} GiB,"
-                         f" more than the {budget / 2**30:,.1f} GiB of memory here: use fewer --points or --patches")
-    seconds = _SECONDS_PER_STEP * max(iterations, 1) * patches * max(points / 4096, 0.05) ** 2
+        raise ValueError(f"{points:,} points in {patches:,} patches and {spike_patches:,} spike patches of "
+                         f"{spike_points:,} would need about {need / 2**30:,.1f} GiB, more than the "
+                         f"{budget / 2**30:,.1f} GiB of memory here: use fewer points or patches")
+    seconds = max(iterations, 1) * (_SECONDS_PER_STEP * patches * max(points / 4096, 0.05) ** 2
+                                    + _SPIKE_SECONDS_PER_STEP * spike_patches * spike_points / 65536
+                                    * max(math.log(max(spike_points, 2)) / math.log(65536), 1.0))
     if seconds > MAX_SECONDS:
-        raise ValueError(f"{iterations:,} steps over {patches:,} patches of {points:,} points would take about"
-                         f" {seconds / 3600:,.0f} hours (estimated), over the limit of a day:"
-                         f" use fewer --iterations, --points or --patches")
+        raise ValueError(f"{iterations:,} steps over {patches:,} patches of {points:,} points"
+                         + (f" and {spike_patches:,} of {spike_points:,}" if spike_patches else "")
+                         + f" would take about {seconds / 3600:,.0f} hours (estimated), over the limit of a"
+                         f" day: use fewer iterations, points or patches")
 
 
-def placements_command(table=None, output=None, **parameters) -> dict:
-    """What ``pinsym placements`` does: compute the optimised placement (``moment_refine``: the
-    spectral loss over offsets ``g + K z`` in the first-moment kernel) and write
-    ``output`` (default ``./tables/placements.json``) atomically (then ``SHA256SUMS`` beside it, if there is one, since
-    the table loader checks it).
+def placements_command(table=None, output=None, large_n=None, **parameters) -> dict:
+    """What ``pinsym placements`` does: compute the optimised placements (``moment_refine``) and
+    write ``output`` (default ``./tables/placements.json``) atomically (then ``SHA256SUMS`` beside it,
+    if there is one, since the table loader checks it).
 
-    Parameters (``MOMENT_DEFAULTS``): ``iterations`` Adam steps over ``patches`` fixed patches of
-    ``points`` tiles (seeds ``seed, seed+1, ...``), ``kernel_power`` (offsets in ker A^p), ``mirror``
-    (mirror pairs share offsets), ``tau``, ``alpha``, ``smooth``, ``second`` (weight of the
-    second-moment penalty over supertile levels ``1..second_levels``), ``rate``, ``margin``.
+    ``optimized`` (parameters ``MOMENT_DEFAULTS``, overridden by ``parameters``): ``iterations`` Adam
+    steps over ``patches`` fixed patches of ``points`` tiles (seeds ``seed, seed+1, ...``),
+    ``kernel_power`` (offsets in ker A^p), ``mirror`` (mirror pairs share offsets), ``tau``, ``alpha``,
+    ``smooth``, ``second`` (weight of the second-moment penalty over supertile levels
+    ``1..second_levels``), ``rate``, ``margin``. ``large-n`` (``LARGE_N_DEFAULTS``, overridden by the
+    dict ``large_n``) continues from the optimised offsets with ``spike`` times the spike loss over
+    ``spike_patches`` patches of ``spike_points`` tiles above ``spike_tau`` N.
     Returns ``{"output": path, "count": configurations, "iterations": k, "kernel": dim,
-    "residual": max |A delta| of the written offsets, "low_band", "peak", "message": ...}``. The same
-    table and parameters give a byte-identical file.
+    "residual": max |A delta| of the written offsets, "low_band", "peak", "largest": the large-n
+    placement's largest P/N over its training patches, "message": ...}``. The same table and parameters
+    give a byte-identical file.
     """
-    params = {**MOMENT_DEFAULTS, **parameters}
-    unknown = set(params) - set(MOMENT_DEFAULTS)
-    if unknown:
-        raise ValueError(f"unknown optimisation parameter(s): {', '.join(sorted(unknown))}")
-    check_placements_cost(params["points"], params["patches"], params["iterations"])
+    stages = []
+    for name, defaults, given in (("optimized", MOMENT_DEFAULTS, parameters), ("large-n", LARGE_N_DEFAULTS, large_n or {})):
+        params = {**defaults, **given}
+        unknown = set(params) - set(defaults)
+        if unknown:
+            raise ValueError(f"unknown {name} optimisation parameter(s): {', '.join(sorted(unknown))}")
+        check_placements_cost(params["points"], params["patches"], params["iterations"],
+                              params.get("spike_points", 0), params.get("spike_patches", 0))
+        stages.append((name, params))
     tiling = tiling_from_table(table) if isinstance(table, dict) else load_tiling(table)
-    history: list = []
-    dims: dict = {}
-    optimized = moment_refine(
-        tiling, kernel_power=params["kernel_power"], mirror=params["mirror"],
-        moment_iterations=params["iterations"], spectral_points=params["points"],
-        spectral_patches=params["patches"], spectral_seed=params["seed"], tau=params["tau"],
-        alpha=params["alpha"], smooth=params["smooth"], second=params["second"],
-        second_levels=params["second_levels"], rate=params["rate"], margin=params["margin"],
-        history=history, dims=dims)
-    written = np.array([[float(f"{v:.10f}") for v in p] for p in optimized])
-    delta = written - np.array(placement_offsets(tiling, "centroid"))
     A = np.array(moment_matrix(tiling).tolist(), dtype=float)
-    residual = float(np.abs(np.linalg.matrix_power(A, params["kernel_power"]) @ delta.ravel()).max())
-    convergence = {
-        "kernel_dimension": dims["kernel"],
-        "max_abs_moment_residual": f"{residual:.1e}",
-        "loss_low_band_peak": [[f"{a:.4g}", f"{b:.4f}", f"{c:.3f}"] for a, b, c in history],
-    }
-    doc = placements_document(tiling, optimized, params, convergence)
+    g = np.array(placement_offsets(tiling, "centroid"))
+    done, start, summary = {}, None, {}
+    for name, params in stages:
+        history: list = []
+        dims: dict = {}
+        extra = {k: params[k] for k in ("spike", "spike_points", "spike_patches", "spike_seed", "spike_tau")
+                 if k in params}
+        offsets = moment_refine(
+            tiling, kernel_power=params["kernel_power"], mirror=params["mirror"],
+            moment_iterations=params["iterations"], spectral_points=params["points"],
+            spectral_patches=params["patches"], spectral_seed=params["seed"], tau=params["tau"],
+            alpha=params["alpha"], smooth=params["smooth"], second=params["second"],
+            second_levels=params["second_levels"], rate=params["rate"], margin=params["margin"],
+            start=start, history=history, dims=dims, label=f"optimising {name}", **extra)
+        written = np.array([[float(f"{v:.10f}") for v in p] for p in offsets])
+        residual = float(np.abs(np.linalg.matrix_power(A, params["kernel_power"]) @ (written - g).ravel()).max())
+        convergence = {"kernel_dimension": dims["kernel"], "max_abs_moment_residual": f"{residual:.1e}"}
+        if "spike" in params:
+            convergence["loss_low_band_peak_largest"] = [[f"{a:.4g}", f"{b:.4f}", f"{c:.3f}", f"{d:.4f}"]
+                                                         for a, b, c, d in history]
+        else:
+            convergence["loss_low_band_peak"] = [[f"{a:.4g}", f"{b:.4f}", f"{c:.3f}"] for a, b, c in history]
+        done[name] = (offsets, params, convergence)
+        summary[name] = (dims["kernel"], residual, history[-1] if history else (float("nan"),) * 4)
+        start = written
+    doc = placements_document(tiling, done)
     output = os.fspath(output or OUTPUT)
     text = _compact_json(doc)
     directory = os.path.dirname(os.path.realpath(output))
@@ -447,10 +546,16 @@ def placements_command(table=None, output=None, **parameters) -> dict:
         update_table_dir(directory, {os.path.basename(os.path.realpath(output)): text.encode("utf-8")})
     else:
         write_text(output, text)
-    low, peak = (history[-1][1], history[-1][2]) if history else (float("nan"),) * 2
-    return {"output": output, "count": tiling.count, "iterations": params["iterations"],
-            "kernel": dims["kernel"], "residual": residual, "low_band": low, "peak": peak,
-            "message": f"Optimised {tiling.count} offsets in the {dims['kernel']}-dimensional "
-                       f"first-moment kernel (ker A^{params['kernel_power']}, max |A^p delta| {residual:.1e}) "
-                       f"by {params['iterations']} spectral steps (patch low band {low:.3f}, "
-                       f"radial peak {peak:.2f}); wrote {output}"}
+    kernel, residual, last = summary["optimized"]
+    low, peak = last[1], last[2]
+    big_kernel, big_residual, big_last = summary["large-n"]
+    largest = big_last[3] if len(big_last) > 3 else float("nan")
+    iterations = stages[0][1]["iterations"]
+    return {"output": output, "count": tiling.count, "iterations": iterations, "kernel": kernel,
+            "residual": max(residual, big_residual), "low_band": low, "peak": peak, "largest": largest,
+            "message": f"Optimised {tiling.count} offsets in the {kernel}-dimensional first-moment kernel "
+                       f"(ker A^{stages[0][1]['kernel_power']}, max |A^p delta| {residual:.1e}) by {iterations} "
+                       f"spectral steps (patch low band {low:.3f}, radial peak {peak:.2f}); large-n: "
+                       f"{stages[1][1]['iterations']} more steps in the {big_kernel}-dimensional kernel "
+                       f"(max |A^p delta| {big_residual:.1e}) against single-sample spikes (largest P/N on its "
+                       f"training patches {largest:.4f}); wrote {output}"}

@@ -956,7 +956,7 @@ def sample(n, *, density=None, window=None, placement="optimized", seed=None, ta
     n : int, 1 <= n <= 10**8
     density : None, callable ``f((m, 2)) -> (m,)``, 2-D array (row 0 on top), or image path
     window : (x0, y0, x1, y1) inside the unit square; default the unit square
-    placement : "optimized", "centroid", "fixed-point", "vertex", or an array of offsets (count, 2)
+    placement : "optimized", "large-n", "centroid", "fixed-point", "vertex", or an array of offsets (count, 2)
     seed : an integer in [0, 2**64) (the SplitMix64 stream of ``tables/SAMPLER.md``, reproducible in
         any language), None (a fresh seed), or a ``numpy.random.Generator`` (numpy's draws instead)
     table : a parsed table dict, a ``Tiling``, a path, or None for the table shipped with pinsym
