@@ -142,6 +142,6 @@ if __name__ == "__main__":
     print(HEADER, flush=True)
     t0 = time.perf_counter()
     rows, images = run(names, draws, a.ns, a.seeds, a.reps)
-    single_sample_figure(images, os.path.join(a.out, "spectra_at_scale.png"))
+    single_sample_figure(images, os.path.join(a.out, "spectra_at_scale.png"), dpi=55)
     spikes_plot(rows, os.path.join(a.out, "spikes_vs_n.png"))
     print(f"wrote {a.out}/spectra_at_scale.png, {a.out}/spikes_vs_n.png in {time.perf_counter() - t0:.0f} s")

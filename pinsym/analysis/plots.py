@@ -146,9 +146,10 @@ def figure2(results: dict, n: int, path) -> None:
     _save(fig, path)
 
 
-def single_sample_figure(images: dict, path) -> None:
+def single_sample_figure(images: dict, path, dpi: int = 110) -> None:
     """Single-sample periodograms side by side: ``images[(sampler, n)] = (image, kmax, pool,
-    max P / N)``; rows are N, columns samplers (log scale 0.01..100, white noise 1)."""
+    max P / N)``; rows are N, columns samplers (log scale 0.01..100, white noise 1); ``dpi`` lower
+    for many samplers, since a noisy periodogram hardly compresses."""
     plt = _plt()
     names = list(dict.fromkeys(s for s, _ in images))
     ns = sorted({n for _, n in images})
@@ -163,10 +164,10 @@ def single_sample_figure(images: dict, path) -> None:
             _spectrum_axes(ax, image, kmax, pool, f"{name}, N = {n:,}\nmax P/N = {top:.4f}", fig)
     fig.suptitle("Single-sample periodograms |k| <= 2.2 sqrt(N) (log scale; white noise = 1)", fontsize=12)
     fig.tight_layout(rect=(0, 0, 1, 0.98))
-    _save(fig, path)
+    _save(fig, path, dpi)
 
 
-def _save(fig, path) -> None:
+def _save(fig, path, dpi: int = 110) -> None:
     path = os.fspath(path)
     directory = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(directory):
@@ -176,7 +177,7 @@ def _save(fig, path) -> None:
         raise ValueError(f"output {path!r} must end in .png, .svg or .pdf")
     try:
         with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=110, format=ext[1:], metadata={"Software": None} if ext == ".png" else None)
+            fig.savefig(tmp, dpi=dpi, format=ext[1:], metadata={"Software": None} if ext == ".png" else None)
     finally:
         _plt().close(fig)
 
