@@ -178,3 +178,30 @@ class TestSampler:
     def test_bad_n_is_a_value_error_naming_n(self):
         with pytest.raises(ValueError, match="n must be"):
             sample_system("chair", 0)
+
+    def test_an_edited_table_is_refused_by_its_checksums_and_a_fifo_does_not_block(self, tmp_path):
+        import os
+        import shutil
+
+        copy = tmp_path / "chair"
+        shutil.copytree(f"{shipped_table_dir()}/chair", copy)
+        assert np.array_equal(sample_system(str(copy), 300, seed=2), sample_system("chair", 300, seed=2))
+        table = copy / "configurations.json"
+        table.write_text(table.read_text().replace('"count"', '"count" ', 1))
+        with pytest.raises(ValueError, match="wrong checksum for configurations.json"):
+            sample_system(str(copy), 300, seed=2)
+        fifo = tmp_path / "fifo" / "configurations.json"
+        fifo.parent.mkdir()
+        os.mkfifo(fifo)
+        with pytest.raises(ValueError, match="not a regular file"):
+            sample_system(str(fifo.parent), 300, seed=2)
+
+    def test_a_huge_file_is_recognised_as_a_table_from_its_first_bytes(self, tmp_path):
+        from pinsym.tables.systems import is_system_table
+
+        path = tmp_path / "huge.json"
+        with open(path, "wb") as fh:
+            fh.write(b'{\n "schema": "pinsym.system/1",\n')
+            fh.truncate(2**40)  # sparse: a terabyte that is never read
+        assert is_system_table(path)
+        assert not is_system_table(tmp_path)

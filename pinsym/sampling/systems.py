@@ -15,6 +15,7 @@ the border, so the surplus nearest the border is dropped or points just outside 
 
 from __future__ import annotations
 
+import hashlib
 import json
 import math
 import time
@@ -107,9 +108,25 @@ def _from_table(table: dict) -> SystemSampler:
                          scale, parents, proto, by_prototile)
 
 
-@lru_cache(maxsize=16)
-def _cached(path: str, mtime: float) -> SystemSampler:
-    return _from_table(json.loads(Path(path).read_text(encoding="utf-8")))
+_SAMPLERS: dict = {}  # sha256 of a table file -> its SystemSampler: each table is read and checked once
+SAMPLER_CACHE = 16
+
+
+def _from_table_file(path: Path) -> SystemSampler:
+    """A table file's sampler, read and checked once per content (an edited file afresh), with the
+    checksums in SHA256SUMS beside it when there is one, as the pinwheel's ``load_tiling`` does."""
+    from pinsym.tables.canonical import check_sums, read_file
+
+    data = read_file(path)
+    digest = hashlib.sha256(data).hexdigest()
+    if digest not in _SAMPLERS:
+        if (path.parent / "SHA256SUMS").is_file():
+            check_sums(path.parent, path.name)
+        sampler = _from_table(json.loads(data))
+        if len(_SAMPLERS) >= SAMPLER_CACHE:
+            _SAMPLERS.clear()
+        _SAMPLERS[digest] = sampler
+    return _SAMPLERS[digest]
 
 
 def _is_table(path: Path) -> bool:
@@ -142,7 +159,7 @@ def system_sampler(name_or_path) -> SystemSampler:
             raise ValueError(f"no table for tiling {text!r}: run pinsym enumerate --tiling {text}")
     if path.is_dir():
         path = path / "configurations.json"
-    return _cached(str(path), path.stat().st_mtime)
+    return _from_table_file(path)
 
 
 def _inside(lin, off, poly, pts) -> bool:

@@ -244,9 +244,9 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(read_file(path)).hexdigest()
 
 
-def read_file(path, limit: int = MAX_FILE_BYTES, name: str | None = None) -> bytes:
-    """The bytes of a regular file of at most ``limit`` bytes; ``TableError`` (naming it ``name``,
-    default its path) otherwise.
+def read_file(path, limit: int = MAX_FILE_BYTES, name: str | None = None, head: int | None = None) -> bytes:
+    """The bytes of a regular file of at most ``limit`` bytes (or only its first ``head`` bytes,
+    whatever its size); ``TableError`` (naming it ``name``, default its path) otherwise.
 
     Opened without blocking and checked on the open descriptor, so a FIFO, a device (``/dev/zero``)
     or a directory is refused at once, and a huge file before it is read.
@@ -263,6 +263,9 @@ def read_file(path, limit: int = MAX_FILE_BYTES, name: str | None = None) -> byt
         info = os.fstat(fd)
         if not stat.S_ISREG(info.st_mode):
             raise TableError(f"{name} is not a regular file")
+        if head is not None:
+            with os.fdopen(fd, "rb", closefd=False) as handle:
+                return handle.read(head)
         if info.st_size > limit:
             raise TableError(f"{name} has {info.st_size:,} bytes, more than a table file may ({limit:,})")
         with os.fdopen(fd, "rb", closefd=False) as handle:

@@ -204,7 +204,7 @@ def is_system_table(path) -> bool:
     path = Path(path)
     path = path / JSON_NAME if path.is_dir() else path
     try:  # only a regular file of bounded size: a FIFO or /dev/zero must not block or fill memory
-        head = read_file(path)[:200].decode("utf-8", "replace")
+        head = read_file(path, head=200).decode("utf-8", "replace")
     except TableError:
         return False
     return f'"schema": "{SCHEMA_NAME}"' in head
