@@ -509,3 +509,14 @@ def test_any_output_path_is_checked_or_written_never_a_traceback(tmp_path_factor
     except ValueError as error:
         assert "\n" not in str(error)
     assert [p.name for p in directory.iterdir()] == []
+
+
+def test_the_pinwheel_sampler_refuses_a_fifo_table_at_once(tmp_path):
+    import os
+
+    from pinsym.sampling.sampler import sample
+
+    fifo = tmp_path / "configurations.json"
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match="not a regular file"):
+        sample(10, seed=1, table=str(fifo))

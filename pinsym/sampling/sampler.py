@@ -234,11 +234,9 @@ def load_tiling(path=None) -> Tiling:
     path = os.fspath(path or DEFAULT_TABLE)
     if os.path.isdir(path):
         path = os.path.join(path, "configurations.json")
-    try:
-        with open(path, "rb") as fh:
-            data = fh.read()
-    except OSError:
-        raise ValueError(f"no configuration table at {path}") from None
+    from ..tables.reading import read_file  # a FIFO or a device is refused, never read
+
+    data = read_file(path)
     digest = hashlib.sha256(data).hexdigest()
     tiling = _TILINGS.get(digest)
     if tiling is None:

@@ -13,19 +13,18 @@ no timestamps, ``indent=1`` JSON with ``\\n`` line ends, so regeneration is byte
 from __future__ import annotations
 
 import csv
-import errno
 import hashlib
 import io
 import json
 import math
 import os
 import re
-import stat
 from fractions import Fraction
 from functools import lru_cache
 from pathlib import Path
 
 from pinsym.atomic import atomic_dir, write_bytes
+from pinsym.tables.reading import MAX_FILE_BYTES, TableError, read_file
 from pinsym.symbolic.graph import canonical_order, frequencies, vertex_star_frequencies
 from pinsym.symbolic.rules import child_strings
 from pinsym.symbolic.strings import mirror_string, validate_string
@@ -57,7 +56,6 @@ CSV_NAME = "configurations.csv"
 SCHEMA_FILE = "schema.json"
 SUMS_NAME = "SHA256SUMS"
 DATA_SUFFIXES = (".json", ".csv")  # the files SHA256SUMS covers
-MAX_FILE_BYTES = 256 * 2**20  # the shipped table is 0.3 MB; a table file is read whole, so it is bounded
 
 CONVENTIONS = {
     "child_order": "c1..c5 as in child_maps; children[i-1] is the id of child ci",
@@ -146,9 +144,6 @@ SCHEMA = {
     }),
 }
 
-
-class TableError(ValueError):
-    """A configuration table fails a check; the message names the first problem, on one line."""
 
 
 def child_maps() -> list[dict]:
@@ -242,39 +237,6 @@ def table_csv(table: dict) -> str:
 
 def _sha256(path: Path) -> str:
     return hashlib.sha256(read_file(path)).hexdigest()
-
-
-def read_file(path, limit: int = MAX_FILE_BYTES, name: str | None = None, head: int | None = None) -> bytes:
-    """The bytes of a regular file of at most ``limit`` bytes (or only its first ``head`` bytes,
-    whatever its size); ``TableError`` (naming it ``name``, default its path) otherwise.
-
-    Opened without blocking and checked on the open descriptor, so a FIFO, a device (``/dev/zero``)
-    or a directory is refused at once, and a huge file before it is read.
-    """
-    path = Path(path)
-    name = str(path) if name is None else name
-    try:
-        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0))
-    except OSError as error:
-        dangling = error.errno == errno.ENOENT and os.path.islink(path)
-        raise TableError(f"cannot read {name}: {error.strerror}"
-                         + (" (a symbolic link to nothing)" if dangling else "")) from None
-    try:
-        info = os.fstat(fd)
-        if not stat.S_ISREG(info.st_mode):
-            raise TableError(f"{name} is not a regular file")
-        if head is not None:
-            with os.fdopen(fd, "rb", closefd=False) as handle:
-                return handle.read(head)
-        if info.st_size > limit:
-            raise TableError(f"{name} has {info.st_size:,} bytes, more than a table file may ({limit:,})")
-        with os.fdopen(fd, "rb", closefd=False) as handle:
-            data = handle.read(limit + 1)
-    finally:
-        os.close(fd)
-    if len(data) > limit:
-        raise TableError(f"{name} has more than {limit:,} bytes, more than a table file may")
-    return data
 
 
 def write_tables(table: dict, out_dir) -> list[Path]:
