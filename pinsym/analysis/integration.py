@@ -164,7 +164,8 @@ def make_sampler(name: str) -> Callable:
 
 
 SAMPLERS = ("random", "jittered", "sobol", "halton", "poisson-disk",
-            "pinwheel-optimized", "pinwheel-centroid", "pinwheel-fixed-point", "pinwheel-vertex")
+            "pinwheel-optimized", "pinwheel-large-n", "pinwheel-centroid", "pinwheel-fixed-point",
+            "pinwheel-vertex")
 
 
 def default_reps(n: int) -> int:
