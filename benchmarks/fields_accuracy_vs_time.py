@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 
-from pinsym.exact.cyclotomic import field, reference
+from pinsym.exact.cyclotomic import reference
 from pinsym.geometry.marked_points import _incidences
 from pinsym.geometry.substitution import build
 from pinsym.tilings import load

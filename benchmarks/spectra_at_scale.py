@@ -15,16 +15,17 @@ docs/img/spikes_vs_n.png (largest single-sample P / N against N).
 """
 
 import argparse
+import functools
 import importlib.util
 import math
 import os
-import platform
 import sys
 import time
 
 import numpy as np
 
 from pinsym.analysis import spectrum as sp
+from pinsym.analysis.bench import machine
 from pinsym.analysis.integration import integrands, make_sampler
 from pinsym.analysis.plots import _plt, _save, single_sample_figure
 from pinsym.sampling.offsets import PLACEMENTS
@@ -52,13 +53,14 @@ def samplers() -> dict:
     return out
 
 
+@functools.lru_cache(maxsize=None)
 def table_size(name: str):
     """(entries, bytes) of the table a sampler reads: configurations plus, for the pinwheel, the
     placements file; None for the tables-free samplers."""
     if name.startswith("pinwheel"):
         files = [shipped_file("configurations.json"), shipped_file("placements.json")]
     elif name in SYSTEMS:
-        files = [os.path.join(ROOT, "tables", name, "configurations.json")]
+        files = [shipped_file(f"{name}/configurations.json")]
     else:
         return None
     import json
@@ -137,8 +139,7 @@ if __name__ == "__main__":
         sys.exit("--ns, --seeds and --reps need one value per N")
     draws = samplers()
     names = [n for n in draws if not a.only or n in a.only]
-    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, CPython {platform.python_version()}, "
-          f"numpy {np.__version__}; general engine {'present' if HAS_SYSTEMS else 'absent (no Penrose / chair rows)'}")
+    print(f"machine: {machine()}; general engine {'present' if HAS_SYSTEMS else 'absent (no Penrose / chair rows)'}")
     print(f"peak spectrum memory at N = {max(a.ns):,}: {sp.memory_estimate(max(a.ns)) / 2**20:.0f} MiB (estimate)")
     print(HEADER, flush=True)
     t0 = time.perf_counter()

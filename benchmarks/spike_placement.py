@@ -34,23 +34,18 @@ from pinsym.sampling.sampler import load_tiling, patch, sample
 
 
 def optimise(t, start, iterations, **overrides):
-    """The large-n stage of ``pinsym placements`` (``moment_refine`` with the spike loss) from
-    ``start``, with ``LARGE_N_DEFAULTS`` overridden by ``overrides``; prints every step."""
-    p = {**pl.LARGE_N_DEFAULTS, **overrides, "iterations": iterations}
+    """The large-n stage of ``pinsym placements`` (``refine_with`` and ``LARGE_N_DEFAULTS``) from
+    ``start``, with ``overrides``; prints every step."""
     history = []
-    o = pl.moment_refine(t, kernel_power=p["kernel_power"], mirror=p["mirror"], moment_iterations=p["iterations"],
-                         spectral_points=p["points"], spectral_patches=p["patches"], spectral_seed=p["seed"],
-                         tau=p["tau"], alpha=p["alpha"], smooth=p["smooth"], second=p["second"],
-                         second_levels=p["second_levels"], rate=p["rate"], margin=p["margin"], start=start,
-                         spike=p["spike"], spike_points=p["spike_points"], spike_patches=p["spike_patches"],
-                         spike_seed=p["spike_seed"], spike_tau=p["spike_tau"], history=history)
+    o = pl.refine_with(t, {**pl.LARGE_N_DEFAULTS, **overrides, "iterations": iterations}, start=start,
+                       history=history)
     for it, (loss, low, peak, top) in enumerate(history):
         print(f"step {it:3d}: loss {loss:.4f}, N = 4096 low band {low:.3f}, peak {peak:.2f}; "
               f"largest P/N over the spike patches {top:.4f}")
     return o
 
 
-def evaluate(t, o, quick=False):
+def evaluate(o, quick=False):
     m = sp.SpectrumMeasures(4096)
     for s in range(16):
         m.add(sample(4096, placement=o, seed=100 + s))
@@ -152,5 +147,5 @@ if __name__ == "__main__":
         print(f"wrote {a.out}")
     else:
         o = np.load(a.placement) if a.placement.endswith(".npy") else placement_offsets(t, a.placement)
-        evaluate(t, o, a.quick)
+        evaluate(o, a.quick)
     print(f"{time.perf_counter() - start:.0f} s", file=sys.stderr)

@@ -22,7 +22,7 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 TOLERANCE = 1e-12
-PLACEMENTS = ("optimized", "large-n", "centroid", "fixed-point", "vertex")
+from pinsym.sampling.offsets import PLACEMENTS  # noqa: E402  (after the checkout is on sys.path)
 
 
 def arguments(n, seed, window, placement):

@@ -381,7 +381,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--points", type=_whole("--points", 1), help="tiles per training patch (default 4096)")
     p.add_argument("--patches", type=_whole("--patches", 1), help="training patches (default 4)")
     p.add_argument("--large-n-iterations", type=_whole("--large-n-iterations", 0),
-                   help="large-n: further steps against single-sample spikes (default 100)")
+                   help="large-n: further steps against single-sample spikes (default 150, LARGE_N_DEFAULTS)")
     p.add_argument("--spike-points", type=_whole("--spike-points", 16), help="large-n: tiles per spike patch (default 65536)")
     p.add_argument("--spike-patches", type=_whole("--spike-patches", 1), help="large-n: spike patches (default 8)")
     p.set_defaults(run=_cmd_placements)
@@ -390,7 +390,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("-n", type=_whole("the number of points"), default=4096, help="points per realisation (default 4096)")
     p.add_argument("--seeds", type=_whole("--seeds"), default=32, help="realisations averaged (default 32)")
     p.add_argument("--placement", default="all",
-                   help="all (centroid, fixed-point, vertex, optimized), one placement, random or jittered")
+                   help="all (centroid, fixed-point, vertex, optimized, large-n), one placement, random or jittered")
     p.add_argument("-o", "--output", help="figure file: .png, .svg or .pdf")
     p.add_argument("--max-memory", type=_gib, default=4.0, metavar="GIB",
                    help="refuse, before any work, a run whose estimated peak exceeds this (default 4 GiB)")

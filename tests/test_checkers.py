@@ -9,7 +9,6 @@ formatting check can catch it: only the checks of the content can. Several kinds
 
 import contextlib
 import copy
-import hashlib
 import importlib.util
 import io
 import json
@@ -358,8 +357,7 @@ def write_system(table, directory: Path) -> Path:
     """The table with a fresh SHA256SUMS beside it, so that only the checks of the content can refuse it."""
     path = directory / "configurations.json"
     path.write_text(json.dumps(table, indent=1) + "\n", encoding="utf-8")
-    digest = hashlib.sha256(path.read_bytes()).hexdigest()
-    (directory / "SHA256SUMS").write_text(f"{digest}  configurations.json\n", encoding="utf-8")
+    write_sums(directory)
     return path
 
 

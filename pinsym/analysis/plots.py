@@ -69,11 +69,11 @@ def measure(point_sets, n: int, kmax: int | None = None, *, block_bytes: int = 5
         ticks = progress(range(seeds * acc.blocks), label, total=seeds * acc.blocks)
         next(ticks, None)
         acc.on_block = lambda: next(ticks, None)
-    errors, first = [], None
+    errors, first, exact = [], None, gaussian_integral()
     for p in point_sets:
         first = p if first is None else first
         acc.add(p)
-        errors.append(np.exp(-((p - 0.5) ** 2).sum(1) / (2 * 0.15**2)).mean() - gaussian_integral())
+        errors.append(np.exp(-((p - 0.5) ** 2).sum(1) / (2 * 0.15**2)).mean() - exact)
     res = acc.result()
     mse = float(np.mean(np.square(errors)))
     res.update(points=first, spectrum=acc.mean_spectrum(), gaussian_mse=mse,

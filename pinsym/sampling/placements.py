@@ -66,6 +66,7 @@ __all__ = [
     "moment_refine",
     "MOMENT_DEFAULTS",
     "LARGE_N_DEFAULTS",
+    "refine_with",
     "placements_document",
     "placements_command",
 ]
@@ -396,6 +397,19 @@ def moment_refine(tiling: Tiling, *, kernel_power=1, mirror=True, moment_iterati
     return offsets(z)
 
 
+def refine_with(tiling: Tiling, params: dict, **options) -> np.ndarray:
+    """``moment_refine`` with a ``MOMENT_DEFAULTS`` / ``LARGE_N_DEFAULTS``-style parameter dict (the
+    names ``placements.json`` records), plus ``moment_refine``'s other keywords in ``options``."""
+    spike = {k: params[k] for k in ("spike", "spike_points", "spike_patches", "spike_seed", "spike_tau")
+             if k in params}
+    return moment_refine(
+        tiling, kernel_power=params["kernel_power"], mirror=params["mirror"],
+        moment_iterations=params["iterations"], spectral_points=params["points"],
+        spectral_patches=params["patches"], spectral_seed=params["seed"], tau=params["tau"],
+        alpha=params["alpha"], smooth=params["smooth"], second=params["second"],
+        second_levels=params["second_levels"], rate=params["rate"], margin=params["margin"], **spike, **options)
+
+
 def _exact_text(v: Fraction) -> str:
     return str(v.numerator) if v.denominator == 1 else f"{v.numerator}/{v.denominator}"
 
@@ -516,15 +530,7 @@ def placements_command(table=None, output=None, large_n=None, **parameters) -> d
     for name, params in stages:
         history: list = []
         dims: dict = {}
-        extra = {k: params[k] for k in ("spike", "spike_points", "spike_patches", "spike_seed", "spike_tau")
-                 if k in params}
-        offsets = moment_refine(
-            tiling, kernel_power=params["kernel_power"], mirror=params["mirror"],
-            moment_iterations=params["iterations"], spectral_points=params["points"],
-            spectral_patches=params["patches"], spectral_seed=params["seed"], tau=params["tau"],
-            alpha=params["alpha"], smooth=params["smooth"], second=params["second"],
-            second_levels=params["second_levels"], rate=params["rate"], margin=params["margin"],
-            start=start, history=history, dims=dims, label=f"optimising {name}", **extra)
+        offsets = refine_with(tiling, params, start=start, history=history, dims=dims, label=f"optimising {name}")
         written = np.array([[float(f"{v:.10f}") for v in p] for p in offsets])
         residual = float(np.abs(np.linalg.matrix_power(A, params["kernel_power"]) @ (written - g).ravel()).max())
         convergence = {"kernel_dimension": dims["kernel"], "max_abs_moment_residual": f"{residual:.1e}"}

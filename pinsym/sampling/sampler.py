@@ -234,27 +234,17 @@ def load_tiling(path=None) -> Tiling:
     path = os.fspath(path or DEFAULT_TABLE)
     if os.path.isdir(path):
         path = os.path.join(path, "configurations.json")
-    from ..tables.reading import read_file  # a FIFO or a device is refused, never read
+    from ..tables.canonical import load_cached  # a FIFO or a device is refused, never read
 
-    data = read_file(path)
-    digest = hashlib.sha256(data).hexdigest()
-    tiling = _TILINGS.get(digest)
-    if tiling is None:
-        from ..tables.canonical import check_sums
-
-        directory, name = os.path.split(os.path.abspath(path))
-        if os.path.isfile(os.path.join(directory, "SHA256SUMS")):
-            check_sums(directory, name)
+    def build(data):
         try:
-            tiling = tiling_from_table(json.loads(data))
+            return tiling_from_table(json.loads(data))
         except ValueError as error:  # JSONDecodeError, UnicodeDecodeError, or the table's checks
             raise ValueError(f"{path}: {error}") from None
         except (KeyError, TypeError, IndexError, AttributeError) as error:
             raise ValueError(f"{path}: not a {TABLE_SCHEMA} table ({type(error).__name__}: {error})") from None
-        if len(_TILINGS) >= TABLE_CACHE:
-            _TILINGS.clear()
-        _TILINGS[digest] = tiling
-    return tiling
+
+    return load_cached(path, build, _TILINGS, size=TABLE_CACHE)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -15,7 +15,6 @@ the border, so the surplus nearest the border is dropped or points just outside 
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 import time
@@ -109,30 +108,6 @@ def _from_table(table: dict) -> SystemSampler:
 
 
 _SAMPLERS: dict = {}  # sha256 of a table file -> its SystemSampler: each table is read and checked once
-SAMPLER_CACHE = 16
-
-
-def _from_table_file(path: Path) -> SystemSampler:
-    """A table file's sampler, read and checked once per content (an edited file afresh), with the
-    checksums in SHA256SUMS beside it when there is one, as the pinwheel's ``load_tiling`` does."""
-    from pinsym.tables.canonical import check_sums, read_file
-
-    data = read_file(path)
-    digest = hashlib.sha256(data).hexdigest()
-    if digest not in _SAMPLERS:
-        if (path.parent / "SHA256SUMS").is_file():
-            check_sums(path.parent, path.name)
-        sampler = _from_table(json.loads(data))
-        if len(_SAMPLERS) >= SAMPLER_CACHE:
-            _SAMPLERS.clear()
-        _SAMPLERS[digest] = sampler
-    return _SAMPLERS[digest]
-
-
-def _is_table(path: Path) -> bool:
-    from pinsym.tables.systems import is_system_table
-
-    return is_system_table(path)
 
 
 @lru_cache(maxsize=4)
@@ -151,7 +126,9 @@ def system_sampler(name_or_path) -> SystemSampler:
 
     text = str(name_or_path)
     path = Path(text)
-    if path.is_file() and not _is_table(path):
+    from pinsym.tables.systems import is_system_table
+
+    if path.is_file() and not is_system_table(path):
         return _from_description(str(path), path.stat().st_mtime)
     if not path.exists():
         path = Path(shipped_table_dir()) / text
@@ -159,7 +136,9 @@ def system_sampler(name_or_path) -> SystemSampler:
             raise ValueError(f"no table for tiling {text!r}: run pinsym enumerate --tiling {text}")
     if path.is_dir():
         path = path / "configurations.json"
-    return _from_table_file(path)
+    from pinsym.tables.canonical import load_cached
+
+    return load_cached(path, lambda data: _from_table(json.loads(data)), _SAMPLERS, size=16)
 
 
 def _inside(lin, off, poly, pts) -> bool:

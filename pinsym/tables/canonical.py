@@ -39,6 +39,7 @@ __all__ = [
     "TableError",
     "build_table",
     "check_sums",
+    "load_cached",
     "check_table",
     "child_maps",
     "load_table",
@@ -500,6 +501,24 @@ def check_table(table) -> None:
     stars = _vertex_stars(dict(zip((row["string"] for row in rows), freq)))
     if table["vertex_stars"] != stars:
         raise TableError(f"vertex_stars differ from the {len(stars)} stars the strings show, with their frequencies")
+
+
+def load_cached(path, build, cache: dict, size: int = 8):
+    """``build(data)`` of the table file at ``path``, once per content: read through ``read_file``
+    (no FIFO, no device, bounded), keyed by its sha256 in ``cache`` (an edited file is built afresh),
+    with the checksums in SHA256SUMS beside it checked the first time, when there is one. The
+    samplers' loaders, pinwheel and other systems alike."""
+    path = Path(path)
+    data = read_file(path)
+    digest = hashlib.sha256(data).hexdigest()
+    if digest not in cache:
+        if (path.parent / SUMS_NAME).is_file():
+            check_sums(path.parent, path.name)
+        value = build(data)
+        if len(cache) >= size:
+            cache.clear()
+        cache[digest] = value
+    return cache[digest]
 
 
 def check_sums(directory, name: str) -> None:
