@@ -11,7 +11,7 @@ import time
 
 from pinsym.symbolic.closure import closure
 from pinsym.symbolic.graph import configuration_graph, frequencies, summary
-from pinsym.tables.canonical import build_table, load_table, write_tables
+from pinsym.tables.directory import build_table, load_table, write_tables
 
 
 def best(repeats, function, *args):

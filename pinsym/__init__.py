@@ -27,7 +27,7 @@ _HOME = {
     "closure": ".symbolic.closure",
     "integrate": ".sampling.quadrature",
     "cohomology": ".topology.cohomology",
-    "load_table": ".tables.canonical",
+    "load_table": ".tables.systems",
     "quadrature": ".sampling.quadrature",
     "read_strings": ".geometry.reader",
     "sample": ".sampling.sampler",

@@ -198,10 +198,10 @@ def _cmd_enumerate(args) -> int:
     if args.tiling is not None:
         return _cmd_enumerate_system(args)
     from .symbolic.closure import PAPER_EXAMPLE, closure
-    from .geometry.collars import configuration_collars
     from .symbolic.graph import (canonical_order, configuration_graph, frequencies, frequency_summary,
                                  substitution_matrix, summary)
-    from .tables.canonical import build_table, write_tables
+    from .tables.systems import build_system_table, enumerate_system, write_system_table
+    from .tilings import load
 
     seed = PAPER_EXAMPLE if args.seed is None else args.seed
     if args.depth is not None and not args.verify:
@@ -214,7 +214,8 @@ def _cmd_enumerate(args) -> int:
     check_output(args.out, directory=True, what="--out")
     t0 = time.perf_counter()
     paper = closure(seed)  # the paper's hand-written rules; refuses a seed that is no configuration
-    table, collars = _engine_closure(seed)
+    engine = enumerate_system(load("pinwheel"), seed=seed)  # the engine's, from the description as data
+    table, collars = engine["rules"], engine["collars"]
     t_closure = time.perf_counter() - t0
     graph = configuration_graph(table)
     info = summary(graph)
@@ -243,7 +244,7 @@ def _cmd_enumerate(args) -> int:
           f"pinwheel.py) by subdividing each of {collars} collars once, "
           + ("equal the paper's hand-written rules (pinsym/symbolic/rules.py) for every configuration" if same else
              "differ from the paper's hand-written rules (pinsym/symbolic/rules.py)"))
-    ok = all(info[f] for f in flags) and info["perron_frobenius_eigenvalue"] == 5 and same
+    ok = all(info[f] for f in flags) and info["perron_frobenius_eigenvalue"] == 5 and same and engine["ok"]
     if args.verify:
         from .verify import verify
 
@@ -253,25 +254,12 @@ def _cmd_enumerate(args) -> int:
             ok &= check.passed
     t1 = time.perf_counter()
     if ok:
-        collar_map = configuration_collars(order)
-        written = write_tables(build_table(graph, collar_map), args.out)
+        written = write_system_table(build_system_table(engine), args.out)
         print(f"tables: {', '.join(str(p) for p in written)} ({time.perf_counter() - t1:.2f} s)")
     else:
         print(f"tables: not written (a check failed); {args.out} is unchanged")
     print(f"{'all checks passed' if ok else 'SOME CHECKS FAILED'} in {time.perf_counter() - t0:.1f} s")
     return 0 if ok else 1
-
-
-def _engine_closure(seed: str):
-    """The pinwheel's closure through the generic engine, as every other tiling's: its description
-    read as data, each collar subdivided once (``pinsym.geometry.collared``); the paper's hand-written
-    rules are the independent road it is checked against."""
-    from .geometry.collared import collar_closure
-    from .symbolic.derived import closure_from
-    from .tilings import load
-
-    found = collar_closure(load("pinwheel"))
-    return closure_from(seed, found.rules), found.collars
 
 
 def _check_verify_cost(depth: int) -> None:
@@ -284,22 +272,15 @@ def _check_verify_cost(depth: int) -> None:
 
 
 def _cmd_check_table(args) -> int:
-    from .tables.shipped import shipped_table_dir
+    from .tables.pinwheel_view import SYSTEM_TABLE
+    from .tables.shipped import shipped_file
     from .tables.systems import check_system_table, is_system_table
 
     if args.file is None:
-        args.file = shipped_table_dir()
-    if is_system_table(args.file):
-        print(check_system_table(args.file))
-        return 0
-    from .tables.canonical import TableError
-    from .tables.vectors import check_table_file
-
-    try:
-        print(check_table_file(args.file))
-    except TableError as error:
-        message = str(error)
-        raise ValueError(message if args.file in message else f"{args.file}: {message}") from None
+        args.file = shipped_file(SYSTEM_TABLE)
+    if not is_system_table(args.file):
+        raise ValueError(f"{_shorten(str(args.file))}: not a readable pinsym.system/1 table")
+    print(check_system_table(args.file))
     return 0
 
 
@@ -358,7 +339,9 @@ def _cmd_placements(args) -> int:
 
     from .tables.shipped import shipped_file
 
-    table = args.table or shipped_file("configurations.json")
+    from .tables.pinwheel_view import SYSTEM_TABLE
+
+    table = args.table or shipped_file(SYSTEM_TABLE)
     output = args.output or shipped_file("placements.json")
     check_output(output, inputs=[table], what="-o")
     if Path(output).suffix.lower() != ".json":
@@ -447,9 +430,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--verify", action="store_true", help="cross-check the rules against exact patches")
     p.add_argument("--seed", help="seed string (default: the paper's ADa-BbBbcCcC-CBad-DaA)")
     p.add_argument("--depth", type=_depth, help="depth of the --verify patch of P (default 8)")
-    p.add_argument("--out", default="tables", help="table directory to write (default ./tables, where a"
+    p.add_argument("--out", default="tables", help="table directory; writes OUT/<name>/ (default ./tables, where a"
                                                     " checkout keeps them; the installed package's copy is never written)")
-    p.add_argument("--tiling", help=f"a tiling system: {shipped} or a .json description; writes OUT/<name>/")
+    p.add_argument("--tiling", help=f"a tiling system: {shipped} or a .json description (default: the pinwheel,"
+                                    " checked against the paper's hand-written rules)")
     p.set_defaults(run=_cmd_enumerate)
 
     p = sub.add_parser("sample", help="table-driven pinwheel point set in the unit square (or a window)")
@@ -506,11 +490,11 @@ def _parser() -> argparse.ArgumentParser:
     p.set_defaults(run=run_bench)
 
     p = sub.add_parser("check-table", help="check a configuration table file; exit 2 naming its first problem")
-    p.add_argument("file", nargs="?", help="configurations.json, or the directory holding it"
-                                           " (default: the table shipped with pinsym)")
+    p.add_argument("file", nargs="?", help="a system's configurations.json, or the directory holding it"
+                                           " (default: the pinwheel's table shipped with pinsym)")
     p.set_defaults(run=_cmd_check_table)
 
-    p = sub.add_parser("vectors", help="write the conformance vectors (vectors.json) beside a table")
+    p = sub.add_parser("vectors", help="write the pinwheel sampler's conformance vectors (vectors.json)")
     p.add_argument("--tables", default="tables", help="table directory, read and written (default ./tables)")
     p.set_defaults(run=_cmd_vectors)
 

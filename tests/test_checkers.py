@@ -23,7 +23,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pinsym.cli import main
-from pinsym.tables.canonical import table_json, write_sums
+from pinsym.tables.directory import table_json, write_sums
 from pinsym.tilings import NAMES
 
 ROOT = Path(__file__).resolve().parents[1]

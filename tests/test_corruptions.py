@@ -20,7 +20,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pinsym.cli import main
-from pinsym.tables.canonical import TableError, load_table, table_json, write_sums
+from pinsym.tables.directory import TableError, load_table, table_json, write_sums
 
 ROOT = Path(__file__).resolve().parents[1]
 TABLES = ROOT / "tables"

@@ -194,7 +194,7 @@ def test_a_broken_sha256sums_is_an_error_not_an_absence(tmp_path, damage):
 
 
 def test_duplicate_keys_are_found_in_linear_time(tmp_path):
-    from pinsym.tables.canonical import TableError, load_table
+    from pinsym.tables.directory import TableError, load_table
 
     keys = ",".join(f'"k{i}": {i}' for i in range(100_000))
     (tmp_path / "t.json").write_text("{" + keys + ', "k5": 0}')
@@ -368,7 +368,7 @@ def _cpu_seconds(pid: int) -> float:
 def test_sigterm_during_enumerate_leaves_the_old_table_directory_or_the_new_one_whole(tmp_path):
     """The table directory is watched for its temporary sibling and signalled then: afterwards it
     is the old directory or the new one, never a mixture, and no sibling is left."""
-    from pinsym.tables.canonical import write_sums
+    from pinsym.tables.directory import write_sums
 
     table = tmp_path / "T"
     shutil.copytree(TABLES, table)

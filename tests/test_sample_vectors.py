@@ -11,7 +11,7 @@ import pytest
 
 from pinsym.sampling.conformance import check_samples
 from pinsym.sampling.stream import SplitMix64, make_stream
-from pinsym.tables.canonical import write_sums
+from pinsym.tables.directory import write_sums
 
 ROOT = Path(__file__).resolve().parents[1]
 

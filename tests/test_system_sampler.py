@@ -108,7 +108,7 @@ def test_edge_weights_are_barycentric_on_a_triangle_and_hold_the_centroid():
 def test_a_short_optimisation_writes_placements_and_sums_as_one_unit(tmp_path):
     import shutil
 
-    from pinsym.tables.canonical import check_sums, write_sums
+    from pinsym.tables.directory import check_sums, write_sums
 
     table = tmp_path / "chair"
     shutil.copytree(system_sampler("chair").directory, table)
@@ -134,7 +134,7 @@ def test_placements_of_another_table_are_refused(tmp_path):
     import json
     import shutil
 
-    from pinsym.tables.canonical import write_sums
+    from pinsym.tables.directory import write_sums
 
     table = tmp_path / "chair"
     shutil.copytree(system_sampler("chair").directory, table)
@@ -164,7 +164,7 @@ def test_a_placement_the_file_lacks_is_refused_naming_the_command(tmp_path):
     import json
     import shutil
 
-    from pinsym.tables.canonical import write_sums
+    from pinsym.tables.directory import write_sums
 
     table = tmp_path / "chair"
     shutil.copytree(system_sampler("chair").directory, table)
@@ -265,7 +265,7 @@ def test_the_default_placement_is_chosen_by_the_size_asked(tmp_path):
     import shutil
 
     import pinsym
-    from pinsym.tables.canonical import write_sums
+    from pinsym.tables.directory import write_sums
     from pinsym.sampling.offsets import LARGE_N_FROM
 
     for n in (LARGE_N_FROM - 1, LARGE_N_FROM):

@@ -12,7 +12,7 @@ import pytest
 from pinsym.geometry.collars import configuration_collars
 from pinsym.symbolic.graph import canonical_order, configuration_graph
 from pinsym.symbolic.strings import mirror_string
-from pinsym.tables.canonical import (
+from pinsym.tables.directory import (
     SCHEMA,
     TableError,
     build_table,

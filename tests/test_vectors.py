@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from pinsym.cli import main
-from pinsym.tables.canonical import TableError, load_table
+from pinsym.tables.directory import TableError, load_table
 from pinsym.tables.vectors import (
     MAX_LENGTH,
     VECTORS_SCHEMA,

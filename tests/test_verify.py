@@ -8,7 +8,7 @@ from pinsym import verify as verify_module
 from pinsym.symbolic.closure import closure
 from pinsym.geometry.collars import configuration_collars
 from pinsym.symbolic.graph import canonical_order, configuration_graph, frequencies, substitution_matrix
-from pinsym.tables.canonical import build_table, write_tables
+from pinsym.tables.directory import build_table, write_tables
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -27,6 +27,7 @@ from . import density as _density
 from .offsets import PLACEMENTS, placement_offsets
 from .descent import _layout
 from .sampler import _draw
+from ..tables.pinwheel_view import SYSTEM_TABLE
 from .tiling import load_tiling
 from .stream import SplitMix64
 from .systems import SYSTEM_PLACEMENTS, sample_system, system_child_order, system_offsets, system_sampler, unit_roots
@@ -63,6 +64,9 @@ CONVENTIONS = {
                  " sha256 are table.sha256 and placements.sha256",
     "stream": "per seed: the first SplitMix64 words (hex), the first uniform doubles of a fresh stream,"
               " and below(m) for each m of 'below' (decimal strings), each from a fresh stream of that seed",
+    "ids": "configuration c is numbered as tables/SAMPLER.md section 3 numbers the pinwheel's table"
+           " (table.file, pinsym.system/1): id 2k the k-th unreflected string in code-point order, 2k+1 its"
+           " mirror image",
     "placements": "per placement: offsets[c] as the doubles the sampler uses, and rank_digits[c][k],"
                   " the position of child slot k in configuration c's progressive order",
     "cases": "window null is the unit square [0,0,1,1]; density null is uniform sampling (exactly n"
@@ -217,7 +221,7 @@ def _stream_section() -> list:
 def build_samples(table_dir="tables", cases=CASES) -> dict:
     """The document for the table and placements in ``table_dir``."""
     directory = Path(table_dir)
-    tiling = load_tiling(directory / "configurations.json")
+    tiling = load_tiling(directory / SYSTEM_TABLE)
     layouts, placements = {}, {}
     for name in PLACEMENTS:
         offsets = placement_offsets(tiling, name, path=directory / "placements.json")
@@ -235,7 +239,7 @@ def build_samples(table_dir="tables", cases=CASES) -> dict:
                     "root": root, "words": stream.count, "count": len(points), "points": points.tolist()})
     return {
         "schema": SAMPLES_SCHEMA,
-        "table": {"file": "configurations.json", "sha256": _sha256(directory / "configurations.json")},
+        "table": {"file": SYSTEM_TABLE, "sha256": _sha256(directory / SYSTEM_TABLE)},
         "placements": {"file": "placements.json", "sha256": _sha256(directory / "placements.json")},
         "conventions": dict(sorted(CONVENTIONS.items())),
         "stream": _stream_section(),
@@ -255,7 +259,7 @@ def samples_json(doc: dict) -> str:
 def write_samples(table_dir="tables") -> dict:
     """What ``pinsym sample-vectors`` does: write ``samples.json`` beside the table and rewrite
     SHA256SUMS to cover it, as one unit (the directory is replaced whole)."""
-    from ..tables.canonical import update_table_dir
+    from ..tables.directory import update_table_dir
 
     start = time.perf_counter()
     doc = build_samples(table_dir)

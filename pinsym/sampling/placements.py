@@ -548,7 +548,7 @@ def placements_command(table=None, output=None, large_n=None, **parameters) -> d
     text = _compact_json(doc)
     directory = os.path.dirname(os.path.realpath(output))
     if os.path.isfile(os.path.join(directory, "SHA256SUMS")):  # a table directory: replaced as one unit
-        from ..tables.canonical import update_table_dir
+        from ..tables.directory import update_table_dir
 
         update_table_dir(directory, {os.path.basename(os.path.realpath(output)): text.encode("utf-8")})
     else:

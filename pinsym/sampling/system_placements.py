@@ -237,7 +237,7 @@ def system_placements_command(name, large_n=None, **parameters) -> dict:
     ``placements.json`` into the system's table directory together with its SHA256SUMS, as one unit
     (``update_table_dir``). The same table and parameters give a byte-identical file."""
     from ..reading import parse_json, read_file
-    from ..tables.canonical import update_table_dir
+    from ..tables.directory import update_table_dir
 
     stages = [("optimized", {**SYSTEM_MOMENT_DEFAULTS, **parameters})]
     if large_n is not None:

@@ -212,7 +212,7 @@ def system_sampler(name_or_path) -> SystemSampler:
             raise ValueError(f"no table for tiling {text!r}: run pinsym enumerate --tiling {text}")
     if path.is_dir():
         path = path / "configurations.json"
-    from pinsym.tables.canonical import load_cached
+    from pinsym.tables.directory import load_cached
     from pinsym.tables.reading import parse_json
     from pinsym.tables.systems import check_system_table
 

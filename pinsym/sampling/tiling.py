@@ -1,7 +1,8 @@
-"""The pinwheel's table as the sampler reads it: ``configurations.json`` checked and turned into
-arrays (``Tiling``), once per table per process. The sampler reads the table, never the geometry
-code. A tile is an affine map F of the prototile P and a configuration id; child k of a tile is F
-composed with the table's child map k, with the configuration the table names."""
+"""The pinwheel's table as the sampler reads it: ``pinwheel/configurations.json`` (schema
+``pinsym.system/1``, as every system's) checked and turned into arrays (``Tiling``), once per table
+per process, in the paper's numbering (:mod:`pinsym.tables.pinwheel_view`). The sampler reads the
+table, never the geometry code. A tile is an affine map F of the prototile P and a configuration id;
+child k of a tile is F composed with the table's child map k, with the configuration the table names."""
 
 from __future__ import annotations
 
@@ -17,15 +18,16 @@ import numpy as np
 
 from ..exact.text import shown as _shown
 from .offsets import file_signature
+from ..tables.pinwheel_view import SYSTEM_TABLE, pinwheel_view
 from ..tables.shipped import shipped_file
 
 
 
-TABLE_SCHEMA = "pinsym.configurations/2"
+TABLE_SCHEMA = "pinsym.system/1"
 
 
 
-DEFAULT_TABLE = shipped_file("configurations.json")
+DEFAULT_TABLE = shipped_file(SYSTEM_TABLE)
 
 
 
@@ -63,13 +65,14 @@ class Tiling:
 
 
 def tiling_from_table(table: dict) -> Tiling:
-    """Check and convert a parsed ``pinsym.configurations/2`` table.
+    """Check and convert a parsed ``pinsym.system/1`` table of the pinwheel.
 
     >>> tiling_from_table(chirality_table()).count
     2
     """
     if not isinstance(table, dict) or table.get("schema") != TABLE_SCHEMA:
         raise ValueError(f"not a {TABLE_SCHEMA} table")
+    table = pinwheel_view(table)
     proto = {k: tuple(_fraction(v) for v in table["prototile"][k]) for k in "ABC"}
     maps = table["child_maps"]
     if len(maps) != 5:
@@ -82,7 +85,7 @@ def tiling_from_table(table: dict) -> Tiling:
             raise ValueError(f"child map {m['child']}: mirrored flag disagrees with its determinant")
     configs = sorted(table["configurations"], key=lambda c: c["id"])
     n = len(configs)
-    if [c["id"] for c in configs] != list(range(n)) or table.get("count", n) != n:
+    if [c["id"] for c in configs] != list(range(n)):
         raise ValueError("configuration ids must be 0..count-1")
     children = np.array([c["children"] for c in configs], dtype=np.int64)
     if children.shape != (n, 5) or children.min() < 0 or children.max() >= n:
@@ -133,8 +136,8 @@ def tiling_from_table(table: dict) -> Tiling:
 
 
 def _digest(table: dict, configs: list) -> str:
-    """sha256 of what the sampler reads (prototile, child maps, children, chirality, frequency), so
-    placements can tell which table they were computed for."""
+    """sha256 of what the sampler reads (prototile, child maps, children, chirality, frequency, in
+    the paper's numbering), so placements can tell which table they were computed for."""
     core = {
         "prototile": table["prototile"],
         "child_maps": table["child_maps"],
@@ -151,25 +154,18 @@ def chirality_table() -> dict:
     It is a valid substitution (2 configurations, frequencies 1/2) and is what the tests run on
     when the real table is absent.
     """
-    children = [("c1", True, (("2/5", "1/5"), ("1/5", "-2/5")), ("0", "0")),
-                ("c2", True, (("2/5", "1/5"), ("1/5", "-2/5")), ("1", "0")),
-                ("c3", False, (("2/5", "-1/5"), ("1/5", "2/5")), ("1", "0")),
-                ("c4", False, (("-2/5", "1/5"), ("-1/5", "-2/5")), ("8/5", "4/5")),
-                ("c5", True, (("-1/5", "2/5"), ("2/5", "1/5")), ("2", "0"))]
+    from ..tilings.pinwheel import DESCRIPTION
+
     return {
         "schema": TABLE_SCHEMA,
         "conventions": {"note": "synthetic: chirality only"},
-        "prototile": {"A": ["2", "0"], "B": ["2", "1"], "C": ["0", "0"], "D": ["1", "0"]},
-        "child_maps": [
-            {"child": name, "mirrored": m, "matrix": [list(r) for r in mat], "offset": list(o)}
-            for name, m, mat, o in children
-        ],
+        "system": DESCRIPTION,
         "count": 2,
         "configurations": [
-            {"id": 0, "string": "+", "chirality": "+", "mirror": 1, "children": [1, 1, 0, 0, 1],
-             "frequency": "1/2", "collar": []},
-            {"id": 1, "string": "-", "chirality": "-", "mirror": 0, "children": [0, 0, 1, 1, 0],
-             "frequency": "1/2", "collar": []},
+            {"id": 0, "string": "A", "prototile": "P", "reflected": False, "children": [1, 1, 0, 0, 1],
+             "frequency": "1/2"},
+            {"id": 1, "string": "a", "prototile": "P", "reflected": True, "children": [0, 0, 1, 1, 0],
+             "frequency": "1/2"},
         ],
     }
 
@@ -188,7 +184,7 @@ TABLE_CACHE = 8
 
 
 def load_tiling(path=None) -> Tiling:
-    """The tiling of the shipped ``configurations.json`` (or of ``path``, a file or its directory).
+    """The tiling of the shipped ``pinwheel/configurations.json`` (or of ``path``, a file or its directory).
 
     Checked once per table per process, cached under the file's sha256 (an edited file is checked
     afresh; a file whose inode, size, mtime and ctime are unchanged since it was checked is not
@@ -202,7 +198,7 @@ def load_tiling(path=None) -> Tiling:
         raise TypeError(f"table must be a path to a table file or its directory, got {_shown(path)}") from None
     if os.path.isdir(path):
         path = os.path.join(path, "configurations.json")
-    from ..tables.canonical import load_cached, sums_state  # a FIFO or a device is refused, never read
+    from ..tables.directory import load_cached, sums_state  # a FIFO or a device is refused, never read
     from ..tables.reading import parse_json
 
     signature = file_signature(path)  # unchanged since it was last checked: not read again

@@ -26,12 +26,12 @@ from pinsym.exact import quadratic
 from pinsym.exact.text import shorten
 from pinsym.geometry.substitution import NAME_PATTERN, System, build, parse_description, patch_cost
 from pinsym.geometry.symmetries import orientations, symmetry_groups
-from pinsym.tables.canonical import JSON_NAME, SUMS_NAME, TableError, check_sums, read_file, update_table_dir
+from pinsym.tables.directory import JSON_NAME, SUMS_NAME, TableError, check_sums, read_file, unique_keys, update_table_dir
 from pinsym.tables.reading import parse_json
 from pinsym.symbolic.derived import add_rule, closure_from, frequencies, graph, graph_summary, qtext
 
 __all__ = ["SCHEMA_NAME", "build_system_table", "check_system_table", "derive_rules", "enumerate_system",
-           "is_system_table", "system_table_json", "write_system_table"]
+           "is_system_table", "load_table", "system_table_json", "write_system_table"]
 
 SCHEMA_NAME = "pinsym.system/1"
 MAX_DEPTH = 12
@@ -333,7 +333,7 @@ def system_table_json(table: dict) -> str:
 
 def write_system_table(table: dict, out_dir) -> list[Path]:
     """Write ``<out_dir>/<system>/configurations.json`` and its SHA256SUMS as one unit (the directory
-    is replaced whole, :func:`pinsym.tables.canonical.update_table_dir`): an interrupt leaves the old
+    is replaced whole, :func:`pinsym.tables.directory.update_table_dir`): an interrupt leaves the old
     table with its old sums."""
     name = table["system"]["name"]
     if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
@@ -393,7 +393,20 @@ def _string_of_collar(system: System, groups, q: int, reflected: bool, collar, w
 
 
 def check_system_table(path, derive: bool = True) -> str:
-    """Check a ``pinsym.system/1`` table file (or its directory); ValueError naming the first problem.
+    """What ``pinsym check-table`` prints for a table :func:`load_system_table` accepts."""
+    table = load_table(path, derive=derive)
+    path = Path(path)
+    path = path / JSON_NAME if path.is_dir() else path
+    return (f"{path}: ok ({table['count']} configurations of {table['system']['name']}, schema {SCHEMA_NAME}"
+            + ("; equal to the table its description derives)" if derive else ")"))
+
+
+def load_table(path=None, derive: bool = False) -> dict:
+    """Read and check a ``pinsym.system/1`` table file (or its directory; default the pinwheel's
+    shipped table); ValueError naming the first problem.
+
+    >>> load_table()["configurations"][0]["string"]
+    'ADa-BbBCcbcC-CBad-DaA'
 
     Checks SHA256SUMS, the form (every field of its type), the description, ids, strings (distinct,
     sorted, own symbol first), children (in range, one per child slot, of the slot's prototile and
@@ -403,10 +416,15 @@ def check_system_table(path, derive: bool = True) -> str:
     check-table``), its meaning too: the table is derived afresh from the description it holds and
     must equal it field by field (strings, children, collars, frequencies, vertex stars, orientations).
     """
+    if path is None:
+        from pinsym.tables.pinwheel_view import SYSTEM_TABLE
+        from pinsym.tables.shipped import shipped_file
+
+        path = shipped_file(SYSTEM_TABLE)
     path = Path(path)
     path = path / JSON_NAME if path.is_dir() else path
     data = read_file(path)
-    table = parse_json(data, str(path))
+    table = parse_json(data, str(path), object_pairs_hook=unique_keys)
     text = data.decode("utf-8")
     if not os.path.lexists(path.parent / SUMS_NAME):
         raise ValueError(f"{path}: no {SUMS_NAME} beside it")
@@ -484,8 +502,7 @@ def check_system_table(path, derive: bool = True) -> str:
         raise ValueError(f"{path}: not in canonical form (regenerate with pinsym enumerate --tiling {system.name})")
     if derive:
         _check_derived(table, system, path)
-    return (f"{path}: ok ({len(rows)} configurations of {system.name}, schema {SCHEMA_NAME}"
-            + ("; equal to the table its description derives)" if derive else ")"))
+    return table
 
 
 #: The fields of a table and of each configuration row, with their JSON types (bool is no int here).

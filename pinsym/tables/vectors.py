@@ -1,11 +1,11 @@
 """Conformance vectors: what any consumer of a configuration table must reproduce, from the table alone.
 
->>> from pinsym.tables.canonical import load_table
->>> vectors = build_vectors(load_table("tables"), table_sha256="0" * 64)
+>>> vectors = build_vectors(load_pinwheel("tables"), table_sha256="0" * 64)
 >>> vectors["subdivision"][0]["steps"][0]
 {'id': 3, 'A': ['2', '0'], 'B': ['2', '1'], 'C': ['0', '0']}
 
-``tables/vectors.json`` is computed here from the table's ``child_maps`` and ``children`` only
+``tables/vectors.json`` is computed here from the pinwheel's table (``pinwheel/configurations.json``,
+in the sampler's numbering, :mod:`pinsym.tables.pinwheel_view`), its child maps and children only
 (exact ``Fraction`` arithmetic), and :func:`check_vectors` checks it against code that never reads
 those fields: the exact tile subdivision of :mod:`pinsym.geometry.tiles` and :mod:`pinsym.geometry.patches`, and the
 substitution rules on strings. A consumer in another language that reproduces every vector reads
@@ -43,12 +43,15 @@ from fractions import Fraction
 from pathlib import Path
 
 from ..sampling.offsets import SCHEMA as PLACEMENTS_SCHEMA
-from .canonical import JSON_NAME, SCHEMA_NAME, TableError, load_table, read_file, update_table_dir
+from .directory import TableError, read_file, update_table_dir
+from .pinwheel_view import SYSTEM_TABLE, pinwheel_view
 from .shipped import shipped_table_dir
+from .systems import SCHEMA_NAME, load_table
 
 __all__ = [
     "VECTORS_NAME",
     "VECTORS_SCHEMA",
+    "load_pinwheel",
     "vector_paths",
     "follow",
     "subtree",
@@ -57,7 +60,6 @@ __all__ = [
     "vectors_json",
     "write_vectors",
     "check_vectors",
-    "check_table_file",
 ]
 
 VECTORS_NAME = "vectors.json"
@@ -69,8 +71,10 @@ LCG_SEED = 20240611
 SUBTREES = ((0, 5), (1, 4), (2, 3))  # (start id, depth); 5^5 = 3125 leaves at most
 
 CONVENTIONS = {
-    "table": "the vectors hold for the configurations.json whose sha256 is table.sha256 (and only"
-             " for it)",
+    "table": "the vectors hold for the table table.file (relative to this file's directory) whose sha256"
+             " is table.sha256 (and only for it), its configurations numbered as tables/SAMPLER.md section 3"
+             " says (id 2k the k-th unreflected string in code-point order, 2k+1 its mirror image) and its"
+             " child maps read as matrices there",
     "path": "path[j] is a child slot 0..4: the tile after step j+1 is child c(path[j]+1) of the"
             " tile after step j, with configuration children[path[j]] of that tile's"
             " configuration and affine map F o child_maps[path[j]] (F the tile's map, x -> M x + o)",
@@ -127,6 +131,11 @@ def vector_paths(count: int) -> list[tuple[int, tuple[int, ...]]]:
     return out
 
 
+def load_pinwheel(table_dir) -> dict:
+    """The pinwheel's checked table in ``table_dir``, in the sampler's numbering."""
+    return pinwheel_view(load_table(Path(table_dir) / SYSTEM_TABLE))
+
+
 def _child_maps(table: dict):
     return [([[Fraction(x) for x in row] for row in m["matrix"]], [Fraction(x) for x in m["offset"]])
             for m in table["child_maps"]]
@@ -154,8 +163,7 @@ _IDENTITY = ([[Fraction(1), Fraction(0)], [Fraction(0), Fraction(1)]], [Fraction
 def follow(table: dict, start: int, path) -> list[dict]:
     """The tiles along ``path`` from configuration ``start``: id and exact corners after each step.
 
-    >>> from pinsym.tables.canonical import load_table
-    >>> follow(load_table("tables"), 0, [2])[1]["A"]
+    >>> follow(load_pinwheel("tables"), 0, [2])[1]["A"]
     ['9/5', '2/5']
     """
     rows, maps = table["configurations"], _child_maps(table)
@@ -241,7 +249,7 @@ def build_vectors(table: dict, table_sha256: str, placements: dict | None = None
                 "children_mirrors": [rows[c]["mirror"] for c in r["children"]]} for r in rows]
     return {
         "schema": VECTORS_SCHEMA,
-        "table": {"file": JSON_NAME, "schema": SCHEMA_NAME, "sha256": table_sha256,
+        "table": {"file": SYSTEM_TABLE, "schema": SCHEMA_NAME, "sha256": table_sha256,
                   "count": len(rows)},
         "conventions": dict(sorted(CONVENTIONS.items())),
         "subdivision": subdivision,
@@ -257,8 +265,8 @@ def vectors_json(vectors: dict) -> str:
 
 
 def _read_placements(directory: Path, table: dict):
-    """The placements document beside the table and its sha256, or (None, None) when there is none;
-    it must have been computed for this table."""
+    """The placements document in ``directory`` and its sha256, or (None, None) when there is none;
+    it must have been computed for this (system) table."""
     from ..sampling.tiling import tiling_from_table
 
     path = directory / PLACEMENTS_NAME
@@ -284,10 +292,10 @@ def write_vectors(table_dir="tables") -> dict:
     """
     start = time.perf_counter()
     directory = Path(table_dir)
-    table = load_table(directory / JSON_NAME)
-    digest = hashlib.sha256(read_file(directory / JSON_NAME)).hexdigest()
+    table = load_table(directory / SYSTEM_TABLE)
+    digest = hashlib.sha256(read_file(directory / SYSTEM_TABLE)).hexdigest()
     placements, placements_digest = _read_placements(directory, table)
-    vectors = build_vectors(table, digest, placements, placements_digest)
+    vectors = build_vectors(pinwheel_view(table), digest, placements, placements_digest)
     path = directory / VECTORS_NAME
     update_table_dir(directory, {VECTORS_NAME: vectors_json(vectors).encode("utf-8")})
     return {"path": path, "paths": len(vectors["subdivision"]),
@@ -361,7 +369,7 @@ def _check_samples(samples: dict, directory: Path) -> list[str]:
 
     if not samples["vectors"]:
         return [] if not (directory / PLACEMENTS_NAME).is_file() else [f"no sample vectors but a {PLACEMENTS_NAME}"]
-    tiling = load_tiling(directory / JSON_NAME)
+    tiling = load_tiling(directory / SYSTEM_TABLE)
     tolerance = float(samples["tolerance"])
     failures = []
     for n, vector in enumerate(samples["vectors"]):
@@ -379,28 +387,3 @@ def _check_samples(samples: dict, directory: Path) -> list[str]:
             failures.append(f"samples {n} ({vector['placement']}, start {vector['start']}) disagree"
                             f" with the sampler's points")
     return failures
-
-
-def check_table_file(path) -> str:
-    """What ``pinsym check-table`` does: :func:`pinsym.tables.canonical.load_table` (checksums, schema and
-    every content check), then the file must be exactly its canonical JSON text, so an edit that
-    leaves the content valid (re-indenting, a changed byte of whitespace) is still reported.
-
-    Returns a one-line summary; raises ``TableError`` naming the first problem.
-    """
-    from .canonical import table_json
-
-    path = Path(path)
-    if path.is_dir():
-        path = path / JSON_NAME
-    table = load_table(path)
-    data = read_file(path)
-    canonical = table_json(table).encode("utf-8")
-    if data != canonical:
-        line = next((i for i, (a, b) in enumerate(zip(data.split(b"\n"), canonical.split(b"\n")), 1)
-                     if a != b), min(data.count(b"\n"), canonical.count(b"\n")) + 1)
-        raise TableError(f"{path.name} is not in canonical form (first difference on line {line})")
-    checked = "checksums verified" if os.path.lexists(path.parent / "SHA256SUMS") else "no SHA256SUMS beside it"
-    by = table["count_by_chirality"]
-    return (f"{path}: OK: {table['schema']}, {table['count']} configurations ({by['+']} '+',"
-            f" {by['-']} '-'), closed, mirror-symmetric, exact frequencies; {checked}")
