@@ -1,4 +1,5 @@
-"""Time the string road: closure of the paper's example, graph analysis, exact frequencies, table.
+"""Time the string road (closure of the paper's example, graph analysis, exact frequencies) and the
+engine's (the description's collars subdivided once), then the pinwheel's system table.
 
     python -m benchmarks.bench_closure [repeats]    (from the repository root)
 
@@ -11,7 +12,8 @@ import time
 
 from pinsym.symbolic.closure import closure
 from pinsym.symbolic.graph import configuration_graph, frequencies, summary
-from pinsym.tables.directory import build_table, load_table, write_tables
+from pinsym.tables.systems import build_system_table, enumerate_system, load_table, write_system_table
+from pinsym.tilings import load
 
 
 def best(repeats, function, *args):
@@ -35,14 +37,15 @@ def main(repeats=5):
     seconds, freq = best(repeats, frequencies, graph)
     print(f"exact frequencies ({len(set(freq.values()))} distinct values, checked f M = 5 f):"
           f" {seconds * 1000:.1f} ms")
-    seconds, built = best(repeats, build_table, graph, lambda s: [])
-    print(f"build_table: {seconds * 1000:.1f} ms")
+    seconds, result = best(repeats, enumerate_system, load("pinwheel"))
+    print(f"engine closure from the description: {result['count']} configurations in {seconds * 1000:.1f} ms")
+    seconds, built = best(repeats, build_system_table, result)
+    print(f"build_system_table: {seconds * 1000:.1f} ms")
     with tempfile.TemporaryDirectory() as out:
-        seconds, _ = best(repeats, write_tables, built, out)
-        print(f"write_tables (atomic, fsync): {seconds * 1000:.1f} ms")
-        seconds, _ = best(repeats, load_table, out)
-        print(f"load_table (all checks): {seconds * 1000:.1f} ms")
-
+        seconds, _ = best(repeats, write_system_table, built, out)
+        print(f"write_system_table (atomic, fsync): {seconds * 1000:.1f} ms")
+        seconds, _ = best(repeats, load_table, f"{out}/pinwheel")
+        print(f"load_table (the loader's checks): {seconds * 1000:.1f} ms")
 
 if __name__ == "__main__":
     main(int(sys.argv[1]) if len(sys.argv) > 1 else 5)

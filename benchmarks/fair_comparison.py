@@ -13,7 +13,7 @@ one random member per realisation, the same members for every sampler) over ``re
 Sobol's at the same N and realisations (below 1: better than Sobol); the same ratio for the
 Gaussian bump of ``integrands()`` (sigma 0.15, centred: it vanishes at the border, where the exact-n
 rule and the square's edge act, as the Genz members do not); and the table a sampler reads: its
-configurations, and the bytes of configurations.json plus placements.json. Seeds are 0, 1, ...
+configurations, and the bytes of NAME/configurations.json plus placements.json. Seeds are 0, 1, ...
 for every sampler: the pinwheel's through ``pinsym.sample``, the other systems' through
 ``pinsym.sampling.systems.sample_system``.
 """
@@ -38,7 +38,7 @@ SYSTEMS = ("penrose-p3", "penrose-p2", "chair", "ammann-beenker", "pinwheel-1-3"
 
 def samplers() -> dict:
     """name -> (f(n, seed), table files) for every sampler of the comparison."""
-    pin = [shipped_file("configurations.json"), shipped_file("placements.json")]
+    pin = [shipped_file("pinwheel/configurations.json"), shipped_file("placements.json")]
     out = {f"pinwheel {p}": (lambda n, s, p=p: sample(n, placement=p, seed=s), pin if p != "centroid" else pin[:1])
            for p in ("large-n", "optimized", "centroid")}
     for name in SYSTEMS:

@@ -58,7 +58,7 @@ def table_size(name: str):
     """(entries, bytes) of the table a sampler reads: configurations plus, for the pinwheel, the
     placements file; None for the tables-free samplers."""
     if name.startswith("pinwheel"):
-        files = [shipped_file("configurations.json"), shipped_file("placements.json")]
+        files = [shipped_file("pinwheel/configurations.json"), shipped_file("placements.json")]
     elif name in SYSTEMS:
         files = [shipped_file(f"{name}/configurations.json")]
     else:

@@ -274,13 +274,9 @@ def _check_verify_cost(depth: int) -> None:
 def _cmd_check_table(args) -> int:
     from .tables.pinwheel_view import SYSTEM_TABLE
     from .tables.shipped import shipped_file
-    from .tables.systems import check_system_table, is_system_table
+    from .tables.systems import check_system_table
 
-    if args.file is None:
-        args.file = shipped_file(SYSTEM_TABLE)
-    if not is_system_table(args.file):
-        raise ValueError(f"{_shorten(str(args.file))}: not a readable pinsym.system/1 table")
-    print(check_system_table(args.file))
+    print(check_system_table(shipped_file(SYSTEM_TABLE) if args.file is None else args.file))
     return 0
 
 

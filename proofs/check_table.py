@@ -1,43 +1,21 @@
-"""Re-derive everything a configuration table states, from the file alone (standard library only).
+"""Re-derive everything a system table states, from the file alone (standard library only).
 
-    python proofs/check_table.py tables/configurations.json
+    python proofs/check_table.py tables/pinwheel/configurations.json
 
 Exit 0 with one line saying what was re-derived, or exit 2 with one line naming the first problem.
-Nothing here comes from pinsym: the only facts built in are the prototile and its five children
-(DESIGN.md section 1, proofs/conventions.md) and the reading convention of the strings.
+Nothing here comes from pinsym.
 
-In this order, the first failure ending the check:
-1. The prototile, and the child maps: each must send P onto its child of DESIGN.md section 1.
-2. Ids and canonical order: id 2k holds the k-th '+' string in code-point order, id 2k+1 its mirror
-   image, whose collar must be the same collar (the mirror image of a tile and its collar, in its
-   own frame, is the same picture; read there, its string comes out case-swapped).
-3. Frequencies: positive, summing to 1, f M = 5 f, and M irreducible (every id reaches every id,
-   and is reached from every id), so by Perron-Frobenius f is the one stationary vector.
-4. Every collar tile is a copy of P with the chirality it states. The string is read off the
-   collar: at each point of the tile the wedges of the tiles meeting there (with a corner, or with
-   D, the midpoint of the long leg) must chain, each starting where the last ended, back to the
-   tile's own after one exact full turn; they are listed from the tile's own, counter-clockwise for
-   a '+' tile. Every collar tile must meet one of the tile's points.
-5. Subdividing the tile and its collar once, each child's string is read off the pieces (as in 4)
-   and must be the string of the child id; and every piece touching a child must be one of the
-   tiles at the child's points (the ones its string lists). So a child's whole collar is what its
-   string says, which is what makes the completeness induction go through (proofs/completeness.md,
-   step 3): the stored collars alone show this only for the 108 tiles, not for their children.
-6. Vertex stars: the cyclic lists (counter-clockwise, least rotation) at every point of every
-   string where some tile has a corner, each with its exact number per tile, the sum over
-   configurations c of f_c * (lists of c showing it) / (its length), and whether it is its own
-   mirror image (reversed and case-swapped).
-
-Coordinates are rationals: in a tile's own frame every pinwheel neighbour is, since the child maps
-are rational.
-
-A `pinsym.system/1` table (tables/<system>/, tables/README.md) is checked from the file alone too,
-with its own description (`system`) as the only built-in geometry: SHA256SUMS beside it (if present),
+A `pinsym.system/1` table (tables/<system>/, tables/README.md) is checked with its own description
+(`system`) as its only geometry, except the pinwheel's, whose description must first be the one of
+DESIGN.md section 1 (0. below: the prototile and the corners of its five children, the only facts
+built in here). Then: SHA256SUMS beside it (if present),
 count and ids 0..n-1 in the strings' code-point order, children (as many as the substitution has
 slots, in range, each of the slot's prototile and parity), frequencies exact in Q(sqrt d): positive,
 summing to 1, f M = area_factor f, M irreducible. Then, exactly in Q(z), z = exp(2 pi i/n), with
 every number held as its real part and its imaginary part over sin(2 pi/n), both in Q(sqrt d) (so
 n in 3, 4, 5, 6, 8, 10, 12; signs decided as for the frequencies):
+0. (pinwheel) Its prototile is P, A = (2, 0), B = (2, 1), C = (0, 0), D = (1, 0), and each child map
+   sends P's A, B, C onto the corners of child c1..c5 of DESIGN.md section 1, mirrored as stated there.
 7. Each prototile's symmetry group is derived from its points and children (the isometries of its
    points keeping its glue edge, as the greatest family under which every child turned is a child
    placed by a member of its own prototile's group), and with it each corner's token, the least
@@ -73,137 +51,10 @@ CHILDREN = (  # c1..c5: A, B, C in P's frame, and whether the child is mirrored 
     (("4/5", "2/5"), ("1", "0"), ("8/5", "4/5"), False),
     (("8/5", "4/5"), ("2", "1"), ("2", "0"), True),
 )
-ANGLES = {"A": (1, 0), "B": (1, -1), "C": (0, 1), "D": (2, 0)}  # (quarter turns, arctan 1/2 units)
-SCHEMA = "pinsym.configurations/2"
 
 
 class Problem(Exception):
     pass
-
-
-def number(text, where):
-    try:
-        value = Fraction(text)
-    except (TypeError, ValueError, ZeroDivisionError):
-        raise Problem(f"{where} is not an exact rational: {text!r}") from None
-    if str(value) != text:
-        raise Problem(f"{where} is {text!r}, not in canonical form {str(value)!r}")
-    return value
-
-
-def cross(u, v):
-    return u[0] * v[1] - u[1] * v[0]
-
-
-def minus(p, q):
-    return (p[0] - q[0], p[1] - q[1])
-
-
-def direction(v):
-    """The direction of the integer vector v, exactly: v divided by the gcd of its entries."""
-    g = math.gcd(*v)
-    return (v[0] // g, v[1] // g)
-
-
-def tile(chirality, a, b, c, scale, where):
-    """A tile (sign, A, B, C), checked to be a copy of P (legs ``scale`` and 2 ``scale``, right
-    angle at A) with the stated chirality."""
-    u, v = minus(b, a), minus(c, a)
-    if (u[0] ** 2 + u[1] ** 2, v[0] ** 2 + v[1] ** 2, u[0] * v[0] + u[1] * v[1]) != (scale ** 2, 4 * scale ** 2, 0):
-        raise Problem(f"{where} is not a copy of the prototile")
-    sign = 1 if cross(u, v) > 0 else -1
-    if "+-"[sign < 0] != chirality:
-        raise Problem(f"{where} has chirality {chirality!r} but its corners are {'+-'[sign < 0]!r}")
-    return (sign, a, b, c)
-
-
-def affine(t, p):
-    """The image in tile t of the point p = (x, y) of P's frame, A + y (B - A) + (2 - x)/2 (C - A),
-    with p given as the integers (10 y, 5 (2 - x))."""
-    sign, a, b, c = t
-    return tuple(a[i] + (p[0] * (b[i] - a[i]) + p[1] * (c[i] - a[i])) // 10 for i in range(2))
-
-
-def wedges(t):
-    """Each point of t (A, B, C, D) with its wedge there: first and last ray, counter-clockwise."""
-    sign, a, b, c = t
-    d = ((a[0] + c[0]) // 2, (a[1] + c[1]) // 2)
-    rays = {"A": (a, b, c), "B": (b, c, a), "C": (c, a, b), "D": (d, a, c)}
-    for letter, (x, p, q) in rays.items():
-        first, last = (minus(p, x), minus(q, x)) if sign > 0 else (minus(q, x), minus(p, x))
-        yield letter, x, direction(first), direction(last)
-
-
-def fans(tiles):
-    """Every point of every tile, with the wedges there: (first ray, last ray, symbol, tile index)."""
-    at = {}
-    for n, t in enumerate(tiles):
-        for letter, x, first, last in wedges(t):
-            at.setdefault(x, []).append((first, last, letter if t[0] > 0 else letter.lower(), n))
-    return at
-
-
-def read(own, tiles, at, where):
-    """The string of tile ``own`` among ``tiles`` (own included, ``at`` their fans), as the
-    convention reads it, and the indices of the tiles it meets.
-
-    At each point the walk goes from wedge to wedge, each starting on the ray where the last one
-    ended (counter-clockwise) and must come back to the tile's own wedge after meeting every wedge
-    there once, with the angles summing to exactly one turn.
-    """
-    lists, used = [], set()
-    for letter, x, first, last in wedges(own):
-        fan = at[x]
-        after, before = {w[0]: w for w in fan}, {w[1]: w for w in fan}
-        wedge, symbols = after.get(first), []
-        for _ in fan:
-            if wedge is None:
-                break
-            symbols.append(wedge[2])
-            used.add(wedge[3])
-            wedge = after.get(wedge[1]) if own[0] > 0 else before.get(wedge[0])
-        if wedge is None or tiles[wedge[3]] is not own or len(after) < len(fan) or angle(symbols) != (4, 0):
-            raise Problem(f"{where}: the tiles at its point {letter} do not close up into one turn")
-        lists.append("".join(symbols))
-    return "-".join(lists), used
-
-
-def angle(symbols):
-    """The exact sum of the symbols' angles: (quarter turns, units of arctan 1/2)."""
-    return tuple(sum(ANGLES[x.upper()][i] for x in symbols) for i in range(2))
-
-
-def inside(p, t):
-    """Whether the point p lies in the closed triangle t (exact, integers)."""
-    sign, a, b, c = t
-    return all(sign * cross(minus(q, x), minus(p, x)) >= 0 for x, q in ((a, b), (b, c), (c, a)))
-
-
-def touches(s, t):
-    """Whether tiles s and t of one tiling share a point: their interiors are disjoint, so they do
-    exactly when a corner of one lies in the other (the ends of a common point or segment are corners)."""
-    return any(inside(p, t) for p in s[1:]) or any(inside(p, s) for p in t[1:])
-
-
-#: Each child's corners (x, y) in P's frame as the integers (10 y, 5 (2 - x)) that ``affine`` takes.
-WEIGHTS = [([(int(10 * Fraction(y)), int(5 * (2 - Fraction(x)))) for x, y in abc], mirrored)
-           for *abc, mirrored in CHILDREN]
-
-
-def subdivide(t):
-    """The five children of tile t."""
-    return [(-t[0] if mirrored else t[0], *(affine(t, p) for p in corners)) for corners, mirrored in WEIGHTS]
-
-
-def check_child_maps(table):
-    for k, (entry, (*abc, mirrored)) in enumerate(zip(table["child_maps"], CHILDREN)):
-        m = [[number(x, f"child_maps[{k}].matrix") for x in row] for row in entry["matrix"]]
-        o = [number(x, f"child_maps[{k}].offset") for x in entry["offset"]]
-        images = [[m[i][0] * Fraction(p[0]) + m[i][1] * Fraction(p[1]) + o[i] for i in range(2)]
-                  for p in (P["A"], P["B"], P["C"])]
-        wanted = [[Fraction(x) for x in p] for p in abc]
-        if entry["child"] != f"c{k + 1}" or images != wanted or entry["mirrored"] != mirrored:
-            raise Problem(f"child_maps[{k}] does not send the prototile onto child c{k + 1}")
 
 
 def reaches_all(edges):
@@ -217,105 +68,6 @@ def reaches_all(edges):
     return len(seen) == len(edges)
 
 
-def star(symbols, chirality):
-    """Counter-clockwise cyclic form of one list, least rotation; a '-' tile's list is reversed."""
-    ccw = symbols if chirality == "+" else symbols[::-1]
-    return min(ccw[i:] + ccw[:i] for i in range(len(ccw)))
-
-
-def check_ids(rows):
-    """Id 2k: the k-th '+' string in code-point order; id 2k+1: its mirror, with the same collar."""
-    strings = [row["string"] for row in rows]
-    canonical = [t for s in sorted(s for s in strings if s[:1].isupper()) for t in (s, s.swapcase())]
-    for i, row in enumerate(rows):
-        if i >= len(canonical) or row["string"] != canonical[i]:
-            raise Problem(f"configuration {i} is out of canonical order (mirror pairs, '+' strings sorted)")
-        if (row["id"], row["mirror"], row["chirality"]) != (i, i ^ 1, "+-"[i % 2]):
-            raise Problem(f"configuration {i}: id, mirror or chirality is not ({i}, {i ^ 1}, {'+-'[i % 2]!r})")
-        if not all(isinstance(c, int) and 0 <= c < len(rows) for c in row["children"]) or len(row["children"]) != 5:
-            raise Problem(f"configuration {i}: children {row['children']} are not five ids in range")
-        if row["collar"] != rows[i ^ 1]["collar"]:
-            raise Problem(f"configuration {i}: its collar is not its mirror image's")
-
-
-def check_frequencies(rows):
-    """Positive, sum 1, f M = 5 f, M irreducible: then f is the unique stationary vector."""
-    freq = [number(row["frequency"], f"configuration {i} frequency") for i, row in enumerate(rows)]
-    image = [Fraction(0)] * len(rows)
-    backward = [[] for _ in rows]
-    for i, (row, f) in enumerate(zip(rows, freq)):
-        for c in row["children"]:
-            image[c] += f
-            backward[c].append(i)
-    if sum(freq) != 1 or min(freq) <= 0 or image != [5 * f for f in freq]:
-        raise Problem("frequencies are not a positive left eigenvector for 5 summing to 1")
-    if not (reaches_all([row["children"] for row in rows]) and reaches_all(backward)):
-        raise Problem("the substitution matrix is reducible: its stationary vector need not be unique")
-    return freq
-
-
-def check_collars(rows):
-    """Every string read off its collar, every child's string off the collar subdivided once."""
-    # Work in integers: every coordinate times 20 L (L the common denominator of the collars) is an
-    # integer, and so is every corner and long-leg midpoint after one subdivision.
-    scale = 20 * math.lcm(*(number(x, "a collar coordinate").denominator
-                            for row in rows for t in row["collar"] for k in "ABC" for x in t[k]))
-    own = (1, (2 * scale, 0), (2 * scale, scale), (0, 0))  # in its own frame the tile is P
-    for i, row in enumerate(rows):
-        where = f"configuration {i}"
-        collar = [tile(t["chirality"], *(tuple(int(number(x, where) * scale) for x in t[k]) for k in "ABC"),
-                       scale, f"{where}: collar tile {j}") for j, t in enumerate(row["collar"])]
-        # A '-' tile's frame is a reflection: read there, its string comes out case-swapped.
-        real = (lambda s: s) if row["chirality"] == "+" else str.swapcase
-        string, used = read(own, [own, *collar], fans([own, *collar]), where)
-        if real(string) != row["string"]:
-            raise Problem(f"{where}: the string read off its collar is {real(string)!r}, not {row['string']!r}")
-        if len(used) != len(collar) + 1:
-            raise Problem(f"{where}: collar tile {min(set(range(1, len(collar) + 1)) - used) - 1} touches no point of the tile")
-        pieces = [child for t in [own, *collar] for child in subdivide(t)]
-        at = fans(pieces)
-        for k, child in enumerate(pieces[:5]):
-            derived, used = read(child, pieces, at, f"{where}, child c{k + 1}")
-            if real(derived) != rows[row["children"][k]]["string"]:
-                raise Problem(f"{where}: child c{k + 1} is {real(derived)!r} by subdivision, not id {row['children'][k]}")
-            stray = [j for j, piece in enumerate(pieces) if j not in used and touches(piece, child)]
-            if stray:
-                raise Problem(f"{where}: child c{k + 1} touches piece {stray[0]} of the subdivided collar"
-                              f" away from its points: its string would not determine its collar")
-
-
-def check_vertex_stars(listed, rows, freq):
-    """The stars the strings show, each with its number per tile and its self-mirror flag."""
-    stars = {}
-    for row, f in zip(rows, freq):
-        for symbols in row["string"].split("-"):
-            if symbols.strip("Dd"):  # some tile has a corner here: a vertex
-                s = star(symbols, row["chirality"])
-                stars[s] = stars.get(s, 0) + f / len(s)
-    expected = [{"star": s, "frequency": str(stars[s]), "self_mirror": s == star(s[::-1].swapcase(), "+")}
-                for s in sorted(stars)]
-    if listed != expected:
-        raise Problem(f"vertex_stars differ from the {len(expected)} stars the strings show")
-
-
-def check(table):
-    if table["schema"] != SCHEMA:
-        raise Problem(f"schema is {table['schema']!r}, not {SCHEMA!r}")
-    if table["prototile"] != P:
-        raise Problem("the prototile is not A(2, 0) B(2, 1) C(0, 0) D(1, 0)")
-    check_child_maps(table)
-    rows = table["configurations"]
-    n = len(rows)
-    if table["count"] != n or table["count_by_chirality"] != {"+": n // 2, "-": n // 2}:
-        raise Problem(f"count {table['count']} or count_by_chirality do not fit {n} rows in mirror pairs")
-    check_ids(rows)
-    freq = check_frequencies(rows)
-    check_collars(rows)
-    check_vertex_stars(table["vertex_stars"], rows, freq)
-    return n, len(table["vertex_stars"])
-
-
-# ---- pinsym.system/1: the tables in tables/<system>/ (tables/README.md, "Other tiling systems") ----
 SYSTEM = "pinsym.system/1"
 RATIONAL = r"-?\d+(?:/\d+)?"
 SURD = re.compile(rf"({RATIONAL})?(?:(?:^|([+-]))(?:(\d+(?:/\d+)?)\*)?sqrt(\d+))?")
@@ -853,21 +605,46 @@ def check_system_stars(geometry, table, freq):
             raise Problem(f"vertex star {star}: its frequency is not {listed[star]}")
 
 
+def check_pinwheel(system):
+    """The pinwheel's description is DESIGN.md section 1's: P and the corners of its five children."""
+    field = Field(system["field"]) if system["field"] == 4 else None
+    if field is None or len(system["prototiles"]) != 1:
+        raise Problem("the pinwheel's description is not one prototile in Q(i) (DESIGN.md section 1)")
+
+    def point(text, where):
+        (re_, _), (im, _) = field.number(text, where)  # in Q(i): sin(2 pi / 4) = 1, no square roots
+        return (re_, im)
+
+    proto = system["prototiles"][0]
+    points = {name: point(v, f"prototile point {name}") for name, v in proto["points"]}
+    if points != {k: tuple(Fraction(x) for x in v) for k, v in P.items()}:
+        raise Problem("the pinwheel's prototile is not P of DESIGN.md section 1")
+    slots = system["substitution"][proto["name"]]
+    if len(slots) != len(CHILDREN):
+        raise Problem(f"the pinwheel has {len(slots)} children, not the five of DESIGN.md section 1")
+    for k, (slot, (*corners, mirrored)) in enumerate(zip(slots, CHILDREN)):
+        lin, off = point(slot["linear"], f"child {k + 1} linear"), point(slot["offset"], f"child {k + 1} offset")
+        images = []
+        for name in "ABC":
+            x, y = points[name]
+            y = -y if slot["reflect"] else y  # conj first, then x -> lin * x + off
+            images.append((lin[0] * x - lin[1] * y + off[0], lin[1] * x + lin[0] * y + off[1]))
+        if images != [tuple(Fraction(v) for v in c) for c in corners] or slot["reflect"] is not mirrored:
+            raise Problem(f"child {k + 1} does not send P onto child c{k + 1} of DESIGN.md section 1")
+
+
 def main(argv):
-    path = argv[1] if len(argv) > 1 else "tables/configurations.json"
+    path = argv[1] if len(argv) > 1 else "tables/pinwheel/configurations.json"
     try:
         with open(path, encoding="utf-8") as f:
             table = json.load(f)
-        if table.get("schema") == SYSTEM:
-            summed = check_sums(path)
-            n, stars = check_system(table)
-            print(f"{path}: OK: {n} configurations ({table['system']['name']}),"
-                  f" {'SHA256SUMS, ' if summed else ''}ids in string order, every string read off its collar,"
-                  f" every child's string off the subdivided collar and nothing else touching the child,"
-                  f" frequencies positive summing to 1 with f M = {table['area_factor']} f, M irreducible,"
-                  f" {stars} vertex stars and their frequencies from the collars")
-            return 0
-        n, stars = check(table)
+        if table.get("schema") != SYSTEM:
+            raise Problem(f"not a {SYSTEM} table")
+        summed = check_sums(path)
+        pinwheel = table["system"]["name"] == "pinwheel"
+        if pinwheel:
+            check_pinwheel(table["system"])
+        n, stars = check_system(table)
     except Problem as error:
         print(f"{path}: {error}", file=sys.stderr)
         return 2
@@ -875,9 +652,12 @@ def main(argv):
             RecursionError) as error:
         print(f"{path}: not a configuration table: {type(error).__name__}: {error}", file=sys.stderr)
         return 2
-    print(f"{path}: OK: {n} configurations, every string read off its collar, every child's string"
-          f" off the subdivided collar and nothing else touching the child, canonical ids, mirror collars, the stationary frequencies,"
-          f" {stars} vertex stars")
+    print(f"{path}: OK: {n} configurations ({table['system']['name']}),"
+          f" {'SHA256SUMS, ' if summed else ''}{'the description of DESIGN.md section 1, ' if pinwheel else ''}"
+          f"ids in string order, every string read off its collar,"
+          f" every child's string off the subdivided collar and nothing else touching the child,"
+          f" frequencies positive summing to 1 with f M = {table['area_factor']} f, M irreducible,"
+          f" {stars} vertex stars and their frequencies from the collars")
     return 0
 
 

@@ -83,7 +83,7 @@ def test_an_edited_table_is_checked_afresh(tmp_path):
     copy = tmp_path / "t"
     shutil.copytree(shipped_table_dir(), copy)
     sampler.load_tiling(copy)
-    path = copy / "configurations.json"
+    path = copy / "pinwheel" / "configurations.json"
     table = json.loads(path.read_text())
     rows = table["configurations"]
     other = next(r for r in rows if r["frequency"] != rows[0]["frequency"])  # a swap that changes something
@@ -91,13 +91,14 @@ def test_an_edited_table_is_checked_afresh(tmp_path):
     path.write_text(json.dumps(table))
     with pytest.raises(ValueError, match="checksum"):  # SHA256SUMS beside it no longer agrees
         sampler.load_tiling(copy)
-    (copy / "SHA256SUMS").unlink()
+    (copy / "pinwheel" / "SHA256SUMS").unlink()
     with pytest.raises(ValueError, match="Perron-Frobenius"):  # and without it the values are checked
         sampler.load_tiling(copy)
 
 
-@pytest.mark.parametrize("text, match", [("{", "Expecting"), ('{"schema": "pinsym.configurations/2"}', "KeyError"),
-                                         ("[]", "not a pinsym.configurations/2 table")])
+@pytest.mark.parametrize("text, match", [("{", "Expecting"), ('{"schema": "pinsym.system/1"}', "not a pinsym.system/1"),
+                                         ('{"schema": "pinsym.configurations/2"}', "not a pinsym.system/1 table"),
+                                         ("[]", "not a pinsym.system/1 table")])
 def test_a_malformed_table_is_one_value_error(tmp_path, text, match):
     path = tmp_path / "configurations.json"
     path.write_text(text)

@@ -65,7 +65,7 @@ def test_the_pinwheels_window_is_refused_with_another_tiling(capsys):
 def test_enumerate_writes_tables(tmp_path, capsys):
     code, text, _ = run(capsys, "enumerate", "--out", str(tmp_path))
     assert code == 0 and "all checks passed" in text
-    assert (tmp_path / "configurations.json").exists()
+    assert (tmp_path / "pinwheel" / "configurations.json").exists() and (tmp_path / "schema.json").exists()
 
 
 def test_enumerate_prints_every_figure_the_readme_states(tmp_path, capsys):
@@ -136,19 +136,21 @@ def test_spectrum_measures_one_sample_and_draws_it(capsys, tmp_path):
 def test_the_pinwheel_closes_through_the_generic_engine(tmp_path, capsys, monkeypatch):
     """`pinsym enumerate` takes the pinwheel's rules from the engine (its description as data) and
     checks them against the paper's hand-written rules: a disagreement writes no table."""
-    import pinsym.cli as cli
+    import pinsym.tables.systems as systems
 
     code, text, _ = run(capsys, "enumerate", "--out", str(tmp_path / "good"))
-    assert code == 0 and "PASS rules: the engine's" in text and (tmp_path / "good" / "configurations.json").exists()
-    engine = cli._engine_closure
+    assert code == 0 and "PASS rules: the engine's" in text
+    assert (tmp_path / "good" / "pinwheel" / "configurations.json").exists()
+    engine = systems.enumerate_system
 
-    def swapped(seed):  # the engine's table with two children of one configuration exchanged
-        table, collars = engine(seed)
+    def swapped(*args, **kwargs):  # the engine's rules with two children of one configuration exchanged
+        result = engine(*args, **kwargs)
+        table = result["rules"]
         first = next(s for s, kids in table.items() if kids[0] != kids[1])
         kids = list(table[first])
         table[first] = (kids[1], kids[0], *kids[2:])
-        return table, collars
+        return result
 
-    monkeypatch.setattr(cli, "_engine_closure", swapped)
+    monkeypatch.setattr(systems, "enumerate_system", swapped)
     code, text, _ = run(capsys, "enumerate", "--out", str(tmp_path / "bad"))
     assert code == 1 and "FAIL rules" in text and not (tmp_path / "bad").exists()

@@ -284,7 +284,7 @@ def test_direct_limits_are_named_only_where_exact(matrix, group):
 
 def test_pinwheel_table_frequencies_give_moustafas_module():
     """Moustafa, arXiv:0906.2107: the pinwheel's gap-labelling group is (1/264)Z[1/5]."""
-    table = json.loads((ROOT / "tables" / "configurations.json").read_text())
+    table = json.loads((ROOT / "tables" / "pinwheel" / "configurations.json").read_text())
     values = [(Fraction(c["frequency"]), Fraction(0)) for c in table["configurations"]]
     assert module(values, (Fraction(5), Fraction(0)), 1)["text"] == "(1/264)Z[1/5]"
 

@@ -1,10 +1,12 @@
-"""Every generated corruption of a valid table is rejected, by ``load_table`` and by ``pinsym
-check-table``, with a one-line message: never accepted, never a traceback.
+"""Every generated corruption of the pinwheel's table is rejected, by ``load_table(derive=True)``
+and by ``pinsym check-table``, with a one-line message: never accepted, never a traceback.
 
 Byte-level corruptions (truncation, flipped bytes, a damaged SHA256SUMS) are made beside the real
 SHA256SUMS. Corruptions of the content (a changed string, a child id out of range, swapped ids, an
 edited frequency, a removed field) are written canonically with fresh SHA256SUMS, so that they get
-past the checksums and must be caught by the checks of the content itself.
+past the checksums and must be caught by the checks of the content itself; what only the table's
+derivation from its description can see (a convention's wording, a vertex star, a collar tile that
+still shows the same string) is ``pinsym check-table``'s, tested in ``test_checkers.py``.
 """
 
 import contextlib
@@ -20,10 +22,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pinsym.cli import main
-from pinsym.tables.directory import TableError, load_table, table_json, write_sums
+from pinsym.tables.directory import write_sums
+from pinsym.tables.systems import load_table, system_table_json
 
 ROOT = Path(__file__).resolve().parents[1]
-TABLES = ROOT / "tables"
+TABLES = ROOT / "tables" / "pinwheel"
 FILES = tuple(line.split("  ")[1] for line in (TABLES / "SHA256SUMS").read_text().splitlines()) + ("SHA256SUMS",)
 DATA = (TABLES / "configurations.json").read_bytes()
 TABLE = json.loads(DATA)
@@ -46,9 +49,12 @@ def leaves(value, path=()):
             yield from leaves(item, (*path, i))
 
 
-STRING_PATHS = [p for p, v in leaves(TABLE) if isinstance(v, str)]
+STRING_PATHS = [p for p, v in leaves(TABLE) if isinstance(v, str) and (
+    p[0] in ("schema", "area_factor", "system")
+    or (p[0] == "configurations" and len(p) == 3 and p[2] in ("string", "prototile", "frequency", "offset")))]
 STRING_VALUES = sorted({v for _, v in leaves(TABLE) if isinstance(v, str)})
-KEY_PATHS = [p for p, v in leaves(TABLE) if p and isinstance(p[-1], str)]
+KEY_PATHS = [p for p, v in leaves(TABLE) if p and isinstance(p[-1], str) and p[0] != "conventions"
+             and not (p[0] == "vertex_stars" and len(p) > 1 and p[1] != "frequencies")]
 
 
 def get(tree, path):
@@ -65,7 +71,8 @@ def fresh_copy():
 @contextlib.contextmanager
 def table_directory(with_sums=True):
     with tempfile.TemporaryDirectory() as name:
-        directory = Path(name)
+        directory = Path(name) / "pinwheel"
+        directory.mkdir()
         for file in FILES:
             if with_sums or file != "SHA256SUMS":
                 shutil.copy(TABLES / file, directory / file)
@@ -80,8 +87,8 @@ def check_table_cli(path):
 
 
 def assert_rejected(path):
-    with pytest.raises(TableError) as error:
-        load_table(path)
+    with pytest.raises(ValueError) as error:
+        load_table(path, derive=True)
     message = str(error.value)
     assert message and "\n" not in message
     code, out, err = check_table_cli(path)
@@ -93,7 +100,7 @@ def assert_rejected(path):
 def rejected_content(table):
     """Write ``table`` canonically with fresh SHA256SUMS and require both checkers to reject it."""
     with table_directory() as directory:
-        (directory / "configurations.json").write_text(table_json(table), encoding="utf-8")
+        (directory / "configurations.json").write_text(system_table_json(table), encoding="utf-8")
         write_sums(directory)
         return assert_rejected(directory / "configurations.json")
 
@@ -103,15 +110,12 @@ def rejected_content(table):
 
 
 @BYTES
-@given(cut=st.integers(0, len(DATA) - 1), with_sums=st.booleans())
-def test_a_truncated_file_is_rejected(cut, with_sums):
-    if not with_sums:
-        cut = min(cut, len(DATA) - 2)  # cutting only the final newline leaves the same JSON
-    with table_directory(with_sums) as directory:
+@given(cut=st.integers(0, len(DATA) - 1))
+def test_a_truncated_file_is_rejected(cut):
+    with table_directory() as directory:
         path = directory / "configurations.json"
         path.write_bytes(DATA[:cut])
-        message = assert_rejected(path)
-    assert ("truncated" in message or "wrong checksum" in message) if with_sums else "JSON" in message
+        assert "wrong checksum for configurations.json" in assert_rejected(path)
 
 
 @BYTES
@@ -127,24 +131,10 @@ def test_flipped_bytes_are_rejected(flips):
         assert "wrong checksum for configurations.json" in assert_rejected(path)
 
 
-@BYTES
-@given(flips=st.lists(st.tuples(st.integers(0, len(DATA) - 1), st.integers(1, 255)),
-                      min_size=1, max_size=3, unique_by=lambda f: f[0]))
-def test_flipped_bytes_without_sums_are_rejected_unless_the_content_is_unchanged(flips):
-    """Without SHA256SUMS a flip inside whitespace can leave the very same table: ``load_table``
-    then returns it, but ``pinsym check-table`` still reports the file as not canonical."""
-    data = bytearray(DATA)
-    for position, mask in flips:
-        data[position] ^= mask
+def test_a_table_without_its_sha256sums_is_rejected():
+    """A table read without its checksums could be anything: refused, whatever its bytes."""
     with table_directory(with_sums=False) as directory:
-        path = directory / "configurations.json"
-        path.write_bytes(bytes(data))
-        try:
-            assert load_table(path) == TABLE
-        except TableError as error:
-            assert "\n" not in str(error)
-        code, out, err = check_table_cli(path)
-        assert code == 2 and out == "" and err.startswith("pinsym: error: ") and err.count("\n") == 1
+        assert "no SHA256SUMS beside it" in assert_rejected(directory / "configurations.json")
 
 
 def sums_damage():
@@ -222,16 +212,12 @@ def test_a_changed_string_is_rejected(change):
 
 
 @CONTENT
-@given(row=st.integers(0, COUNT - 1), slot=st.integers(0, 4), field=st.sampled_from(["children", "mirror"]),
+@given(row=st.integers(0, COUNT - 1), slot=st.integers(0, 4),
        value=st.one_of(st.integers(COUNT, 2**64), st.integers(-2**64, -1)))
-def test_an_id_out_of_range_is_rejected(row, slot, field, value):
+def test_an_id_out_of_range_is_rejected(row, slot, value):
     table = fresh_copy()
-    if field == "children":
-        table["configurations"][row]["children"][slot] = value
-    else:
-        table["configurations"][row]["mirror"] = value
-    message = rejected_content(table)
-    assert "out of range" in message or "below 0" in message
+    table["configurations"][row]["children"][slot] = value
+    assert "is not an id" in rejected_content(table)
 
 
 @st.composite
@@ -261,7 +247,6 @@ def test_swapped_ids_are_rejected(swap):
         swap = {i: j, j: i}
         for row in rows:
             row["id"] = swap.get(row["id"], row["id"])
-            row["mirror"] = swap.get(row["mirror"], row["mirror"])
             row["children"] = [swap.get(c, c) for c in row["children"]]
         rows[i], rows[j] = rows[j], rows[i]
     rejected_content(table)
@@ -273,7 +258,7 @@ def edited_frequency(draw):
     old = Fraction(TABLE["configurations"][row]["frequency"])
     scaled = st.integers(2, 9).map(lambda k: f"{old.numerator * k}/{old.denominator * k}")
     other = st.fractions(min_value=0, max_value=2, max_denominator=10**6).filter(lambda f: f != old).map(str)
-    return row, draw(st.one_of(scaled, other, st.sampled_from(["0", "1", "1/0", "0/1", "3/275 "])))
+    return row, draw(st.one_of(scaled, other, st.sampled_from(["0", "1", "1/0", "0/1", "3/275 ", "1/5+0*sqrt5"])))
 
 
 @CONTENT
@@ -290,7 +275,7 @@ def test_an_edited_frequency_is_rejected(edit):
 def test_a_removed_field_is_rejected(path):
     table = fresh_copy()
     del get(table, path[:-1])[path[-1]]
-    assert "lacks" in rejected_content(table)
+    rejected_content(table)
 
 
 def test_rejection_names_the_first_problem():
@@ -309,9 +294,10 @@ def test_a_damaged_sha256sums_file_is_named():
 
 
 def test_a_repeated_key_is_rejected():
-    with table_directory(with_sums=False) as directory:
+    with table_directory() as directory:
         path = directory / "configurations.json"
         path.write_bytes(DATA.replace(b'"count": 108,', b'"count": 108,\n "count": 108,', 1))
+        write_sums(directory)
         assert "key 'count' appears twice" in assert_rejected(path)
 
 

@@ -18,7 +18,7 @@ from pinsym.geometry.patches import SEEDS, Window, build_patch
 from pinsym.geometry.reader import read_patch, read_strings, string_counts
 from pinsym.symbolic.strings import mirror_string
 
-TABLE = Path(__file__).resolve().parents[1] / "tables" / "configurations.json"
+TABLE = Path(__file__).resolve().parents[1] / "tables" / "pinwheel" / "configurations.json"
 LOUD = LoudFailure
 TOLERANCES = (1e-6, 1e-9, 1e-12, 1e-15)
 SHALLOW = 5

@@ -144,9 +144,9 @@ REFUSALS = [  # (argv, what the one line must say)
     (["placements", "--points", "1000000000000", "-o", "p.json"], "GiB"),
     (["placements", "--patches", "1000000000", "-o", "p.json"], "GiB"),
     (["placements", "--points", "1", "-o", "p.json"], "points must be >= 16"),
-    (["placements", "--table", "T/configurations.json", "-o", "T/configurations.json"], "is also an input"),
-    (["placements", "--table", "T/configurations.json", "-o", "T/schema.json"], "is a table file"),
-    (["placements", "--table", "T/configurations.json", "-o", "T/SHA256SUMS"], "ends in .json"),
+    (["placements", "--table", "T/pinwheel/configurations.json", "-o", "T/pinwheel/configurations.json"], "is also an input"),
+    (["placements", "--table", "T/pinwheel/configurations.json", "-o", "T/schema.json"], "is a table file"),
+    (["placements", "--table", "T/pinwheel/configurations.json", "-o", "T/SHA256SUMS"], "ends in .json"),
     (["bench", "--budget", "nan"], "--budget"),
     (["bench", "--budget", "inf"], "--budget"),
     (["bench", "--far-depth", "1000"], "--far-depth 1000 would make"),
@@ -180,8 +180,8 @@ def test_refusals_leave_every_file_as_it_was(refusals):
 
 @pytest.mark.parametrize("damage", ["dangling", "loop", "directory"])
 def test_a_broken_sha256sums_is_an_error_not_an_absence(tmp_path, damage):
-    table = tmp_path / "T"
-    shutil.copytree(TABLES, table)
+    table = tmp_path / "pinwheel"
+    shutil.copytree(TABLES / "pinwheel", table)
     (table / "SHA256SUMS").unlink()
     if damage == "dangling":
         (table / "SHA256SUMS").symlink_to("nowhere")
@@ -194,22 +194,24 @@ def test_a_broken_sha256sums_is_an_error_not_an_absence(tmp_path, damage):
 
 
 def test_duplicate_keys_are_found_in_linear_time(tmp_path):
-    from pinsym.tables.directory import TableError, load_table
+    from pinsym.tables.directory import write_sums
+    from pinsym.tables.systems import load_table
 
     keys = ",".join(f'"k{i}": {i}' for i in range(100_000))
     (tmp_path / "t.json").write_text("{" + keys + ', "k5": 0}')
+    write_sums(tmp_path)
     start = time.process_time()
-    with pytest.raises(TableError, match="'k5' appears twice"):
+    with pytest.raises(ValueError, match="'k5' appears twice"):
         load_table(tmp_path / "t.json")
     assert time.process_time() - start < 10  # the quadratic check took 100 s
 
 
 def test_a_table_file_over_the_size_limit_is_refused_before_reading(tmp_path, monkeypatch):
-    from pinsym.tables import canonical
+    from pinsym.tables import directory
 
-    monkeypatch.setattr(canonical, "MAX_FILE_BYTES", 1000)
-    with pytest.raises(canonical.TableError, match="more than a table file may"):
-        canonical.read_file(TABLES / "configurations.json", limit=canonical.MAX_FILE_BYTES)
+    monkeypatch.setattr(directory, "MAX_FILE_BYTES", 1000)
+    with pytest.raises(directory.TableError, match="more than a table file may"):
+        directory.read_file(TABLES / "pinwheel" / "configurations.json", limit=directory.MAX_FILE_BYTES)
 
 
 # ------------------------------------------------------------------------------------------
@@ -243,13 +245,19 @@ def test_deep_windows_keep_working(capsys):
 
 
 def test_enumerate_keeps_the_other_files_of_a_table_directory(tmp_path, capsys):
+    from pinsym.tables.directory import write_sums
+
     table = tmp_path / "T"
     shutil.copytree(TABLES, table)
-    (table / "configurations.csv").write_text("stale\n")
+    (table / "pinwheel" / "configurations.json").write_text("stale\n")
+    write_sums(table / "pinwheel")
+    (table / "pinwheel" / "notes.txt").write_text("a user's notes\n")
     assert main(["enumerate", "--out", str(table)]) == 0
     assert {p.name for p in table.iterdir()} == {p.name for p in TABLES.iterdir()}
     assert (table / "placements.json").read_bytes() == (TABLES / "placements.json").read_bytes()
-    assert (table / "configurations.csv").read_bytes() == (TABLES / "configurations.csv").read_bytes()
+    assert (table / "pinwheel" / "configurations.json").read_bytes() == \
+        (TABLES / "pinwheel" / "configurations.json").read_bytes()
+    assert (table / "pinwheel" / "notes.txt").read_text() == "a user's notes\n"
     assert main(["check-table", str(table)]) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["T"]
 
@@ -372,19 +380,20 @@ def test_sigterm_during_enumerate_leaves_the_old_table_directory_or_the_new_one_
 
     table = tmp_path / "T"
     shutil.copytree(TABLES, table)
-    (table / "configurations.csv").write_text("stale, but covered by the sums\n")
-    write_sums(table)
+    (table / "pinwheel" / "configurations.json").write_text("stale, but covered by the sums\n")
+    write_sums(table / "pinwheel")
     before = snapshot(table)
     proc = start(["enumerate", "--out", "T"], tmp_path)
-    while proc.poll() is None and not [p for p in tmp_path.iterdir() if p.name.startswith(".T.")]:
+    while proc.poll() is None and not [p for p in table.iterdir() if p.name.startswith(".pinwheel.")]:
         time.sleep(0.001)
     proc.send_signal(signal.SIGTERM)
     run = finish(proc)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["T"]
+    assert not [p for p in table.iterdir() if p.name.startswith(".")]
     assert run.code in (0, 143) and "Traceback" not in run.err
     after = snapshot(table)
     if after != before:  # the new directory, whole
-        assert after["configurations.csv"] == (TABLES / "configurations.csv").read_bytes()
+        assert after["pinwheel/configurations.json"] == (TABLES / "pinwheel" / "configurations.json").read_bytes()
         assert main(["check-table", str(table)]) == 0
 
 

@@ -215,7 +215,8 @@ def test_sigterm_while_writing_a_system_table_leaves_it_whole(tmp_path):
         data = (out / "chair" / "configurations.json").read_bytes()
         sums = (out / "chair" / "SHA256SUMS").read_text()
         assert data == old and sums == f"{hashlib.sha256(data).hexdigest()}  configurations.json\n"
-        assert sorted(p.name for p in out.iterdir()) == ["chair"], "a temporary directory was left behind"
+        assert sorted(p.name for p in out.iterdir()) == ["SHA256SUMS", "chair", "schema.json"], \
+            "a temporary directory was left behind"
 
 
 @pytest.mark.parametrize("damage", ["dangling", "loop", "directory"])
@@ -223,16 +224,14 @@ def test_the_samplers_refuse_a_broken_sha256sums(tmp_path, damage):
     import pinsym
     from pinsym.sampling.systems import sample_system
 
-    for source, name in ((TABLES, "configurations.json"), (TABLES / "chair", "configurations.json")):
+    for source in (TABLES / "pinwheel", TABLES / "chair"):
         d = tmp_path / damage / source.name
         d.mkdir(parents=True)
-        shutil.copy(source / name, d / name)
-        if source == TABLES:
-            shutil.copy(source / "placements.json", d / "placements.json")
+        shutil.copy(source / "configurations.json", d / "configurations.json")
         sums = d / "SHA256SUMS"
         {"dangling": lambda: sums.symlink_to("nowhere"), "loop": lambda: sums.symlink_to("SHA256SUMS"),
          "directory": sums.mkdir}[damage]()
-        sampler = (lambda: pinsym.sample(10, table=d, seed=1)) if source == TABLES else (
+        sampler = (lambda: pinsym.sample(10, table=d, seed=1)) if source.name == "pinwheel" else (
             lambda: sample_system(str(d), 10, seed=1))
         with pytest.raises(ValueError, match="SHA256SUMS"):
             sampler()

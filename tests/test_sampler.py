@@ -217,7 +217,7 @@ class TestTable:
         lin, _, cfg = sampler.patch(chir, 2000, seed=1)
         assert (np.sign(np.linalg.det(lin)) == chir.chirality[cfg]).all()
 
-    @pytest.mark.skipif(not HAS_REAL, reason="tables/configurations.json not generated yet")
+    @pytest.mark.skipif(not HAS_REAL, reason="tables/pinwheel/configurations.json not generated yet")
     def test_real_table_samples_exactly_n_and_integrates_a_gaussian_well(self):
         truth = gaussian_integral()
         errs = []
@@ -261,21 +261,21 @@ def test_a_table_edited_in_place_is_checked_again(tmp_path, monkeypatch):
     from pinsym.tables.shipped import shipped_file
 
     table = tmp_path / "configurations.json"
-    shutil.copy(shipped_file("configurations.json"), table)
+    shutil.copy(shipped_file("pinwheel/configurations.json"), table)
     assert len(sample(10, seed=1, table=str(table))) == 10
     text = table.read_text()
-    assert "pinsym.configurations/2" in text
+    assert "pinsym.system/1" in text
     with open(table, "r+") as fh:  # same inode, same size
-        fh.write(text.replace("pinsym.configurations/2", "pinsym.configurations/3", 1))
+        fh.write(text.replace("pinsym.system/1", "pinsym.system/3", 1))
     with pytest.raises(ValueError):
         sample(10, seed=1, table=str(table))
     monkeypatch.setattr(offsets, "SETTLED_SECONDS", 0.0)  # timestamps trusted at once: a later tick
-    shutil.copy(shipped_file("configurations.json"), table)
+    shutil.copy(shipped_file("pinwheel/configurations.json"), table)
     assert len(sample(10, seed=1, table=str(table))) == 10
     time.sleep(0.05)  # past the clock tick of the copy, as a settled file would be
     stat = table.stat()
     with open(table, "r+") as fh:
-        fh.write(text.replace("pinsym.configurations/2", "pinsym.configurations/3", 1))
+        fh.write(text.replace("pinsym.system/1", "pinsym.system/3", 1))
     import os
     os.utime(table, ns=(stat.st_atime_ns, stat.st_mtime_ns))  # mtime set back; ctime moves on
     with pytest.raises(ValueError):

@@ -1,5 +1,5 @@
 """Floats where they are safe (issue 5, item 4): the sampler composes the table's child maps in float64;
-here the same chains are composed exactly, with Fractions read from ``tables/configurations.json``
+here the same chains are composed exactly, with Fractions read from ``tables/pinwheel/configurations.json``
 (its exact ``child_maps`` strings), and compared with the sampler's float points.
 
 For each traced point (``uniform._trace_uniform``: the root the sampler drew, in floats, taken
@@ -25,9 +25,10 @@ from hypothesis import given, settings, strategies as st
 
 from pinsym.sampling import common, descent, sampler, tiling, uniform
 from pinsym.sampling.offsets import exact_offsets
+from pinsym.tables.pinwheel_view import pinwheel_view
 
 TABLE = tiling.DEFAULT_TABLE
-pytestmark = pytest.mark.skipif(not os.path.isfile(TABLE), reason="tables/configurations.json not generated yet")
+pytestmark = pytest.mark.skipif(not os.path.isfile(TABLE), reason="tables/pinwheel/configurations.json not generated yet")
 
 PER_CASE = 120  # traced points per case, spread over the realisation
 REPORT = {}  # case -> (max deviation / short leg, max deviation in ulps); printed with -s
@@ -36,7 +37,7 @@ REPORT = {}  # case -> (max deviation / short leg, max deviation in ulps); print
 @pytest.fixture(scope="module")
 def exact_table():
     with open(TABLE, encoding="utf-8") as fh:
-        table = json.load(fh)
+        table = pinwheel_view(json.load(fh))  # the sampler's numbering and child maps (SAMPLER.md 3)
     maps = [([[F(v) for v in row] for row in m["matrix"]], [F(v) for v in m["offset"]]) for m in table["child_maps"]]
     children = {c["id"]: c["children"] for c in table["configurations"]}
     return maps, children

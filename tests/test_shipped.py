@@ -36,7 +36,8 @@ def test_the_shipped_copy_is_the_reviewed_tables_byte_for_byte():
     shipped = Path(shipped_table_dir())
     assert shipped.parent == Path(pinsym.tables.__file__).parent  # inside the package, not the checkout
     assert _table_files(shipped) == _table_files(TABLES)
-    assert {"configurations.json", "placements.json", "pinwheel/configurations.json"} <= set(_table_files(TABLES))
+    assert {"schema.json", "placements.json", "pinwheel/configurations.json"} <= set(_table_files(TABLES))
+    assert "configurations.json" not in _table_files(TABLES)  # the retired pinsym.configurations/2 table
 
 
 def _builds_wheels_offline() -> bool:
@@ -134,9 +135,9 @@ def test_installed_non_editable_it_works_from_an_empty_directory(tmp_path, built
     pinsym_("sample", "-n", "1000", "-s", "1", "-o", "p.txt")
     assert np.array_equal(np.loadtxt(empty / "p.txt"), sample(1000, seed=1))  # the same shipped tables
     pinsym_("enumerate", "--out", "new/tables")
-    for name in ("configurations.json", "configurations.csv", "schema.json"):
+    for name in ("pinwheel/configurations.json", "pinwheel/SHA256SUMS", "schema.json"):
         assert (empty / "new" / "tables" / name).read_bytes() == (TABLES / name).read_bytes(), name
-    assert "OK" in pinsym_("check-table", "new/tables")
+    assert ": ok (108 configurations of pinwheel" in pinsym_("check-table", "new/tables")
     assert str(venv) in pinsym_("check-table")  # the default: the copy installed in the venv
     where = _run([python, "-c", "import pinsym; pinsym.sample(10, seed=1); print(pinsym.__file__)"], empty, env)
     assert where.strip().startswith(str(venv)), where

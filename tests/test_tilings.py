@@ -250,9 +250,12 @@ class TestSampler:
 class TestVertexStarFrequencies:
     def test_the_engines_pinwheel_star_frequencies_are_the_native_tables(self):
         # two roads: stars read off collars with configuration frequencies, and the string road
+        from pinsym.symbolic.graph import configuration_graph, frequencies, vertex_star_frequencies
+
         engine = json.loads(open(f"{shipped_table_dir()}/pinwheel/configurations.json", encoding="utf-8").read())
-        native = json.loads(open(f"{shipped_table_dir()}/configurations.json", encoding="utf-8").read())
-        assert sorted(engine["vertex_stars"]["frequencies"]) == sorted(s["frequency"] for s in native["vertex_stars"])
+        native = vertex_star_frequencies(frequencies(configuration_graph()))  # the paper's rules, on strings
+        assert dict(zip(engine["vertex_stars"]["decorated"], engine["vertex_stars"]["frequencies"])) == \
+            {s["star"]: str(s["frequency"]) for s in native}
 
     @pytest.mark.parametrize("name", ["ammann-beenker", "chair", "penrose-p2", "penrose-p3"])
     def test_corners_counted_at_the_stars_are_the_tiles_corners(self, enumerated, name):
@@ -331,18 +334,23 @@ def test_a_wrong_modular_proposal_is_caught_by_the_exact_check(monkeypatch):
         derived.frequencies(g, system.area_factor, system.F.d)
 
 
-def test_the_pinwheels_two_shipped_tables_are_one_table_up_to_renumbering():
-    """tables/configurations.json (the paper's ids) and tables/pinwheel/ (pinsym.system/1, the one
-    schema of every system) hold the same strings, children, frequencies and vertex stars."""
+def test_the_pinwheels_table_is_the_paper_road_up_to_renumbering():
+    """tables/pinwheel/ (pinsym.system/1, the engine's) holds the strings, children and frequencies of
+    the paper's road (hand-written rules, closure, graph), and the sampler's numbering of it
+    (pinsym.tables.pinwheel_view) is the paper's canonical order of the graph module, two
+    implementations of one rule."""
     from pathlib import Path
 
+    from pinsym.symbolic.closure import closure
+    from pinsym.symbolic.graph import canonical_ids, configuration_graph, frequencies
+    from pinsym.tables.pinwheel_view import pinwheel_view
+
     root = Path(__file__).resolve().parent.parent / "tables"
-    paper = json.loads((root / "configurations.json").read_text(encoding="utf-8"))
     system = json.loads((root / "pinwheel" / "configurations.json").read_text(encoding="utf-8"))
-
-    def by_string(rows):
-        return {r["string"]: ([rows[c]["string"] for c in r["children"]], r["frequency"]) for r in rows}
-
-    assert by_string(paper["configurations"]) == by_string(system["configurations"])
-    assert {s["star"]: s["frequency"] for s in paper["vertex_stars"]} == \
-        dict(zip(system["vertex_stars"]["decorated"], system["vertex_stars"]["frequencies"]))
+    rules = closure()
+    graph = configuration_graph(rules)
+    paper = {s: (list(rules[s]), str(f)) for s, f in frequencies(graph).items()}
+    rows = system["configurations"]
+    assert {r["string"]: ([rows[c]["string"] for c in r["children"]], r["frequency"]) for r in rows} == paper
+    view = pinwheel_view(system)["configurations"]
+    assert {r["string"]: r["id"] for r in view} == canonical_ids(graph)

@@ -11,12 +11,13 @@ from pathlib import Path
 import pytest
 
 from pinsym.cli import main
-from pinsym.tables.directory import TableError, load_table
+from pinsym.tables.directory import TableError
 from pinsym.tables.vectors import (
     MAX_LENGTH,
     VECTORS_SCHEMA,
     build_vectors,
     check_vectors,
+    load_pinwheel,
     vector_paths,
     vectors_json,
     write_vectors,
@@ -24,7 +25,7 @@ from pinsym.tables.vectors import (
 
 ROOT = Path(__file__).resolve().parents[1]
 TABLES = ROOT / "tables"
-TABLE_FILES = ("configurations.json", "configurations.csv", "placements.json", "schema.json")
+TABLE_FILES = ("placements.json",)
 
 
 @pytest.fixture(scope="module")
@@ -36,21 +37,22 @@ def committed():
 def table_dir(tmp_path):
     for name in TABLE_FILES:
         shutil.copy(TABLES / name, tmp_path / name)
+    shutil.copytree(TABLES / "pinwheel", tmp_path / "pinwheel")
     return tmp_path
 
 
 def test_committed_vectors_are_what_the_code_generates():
-    data, placements = ((TABLES / name).read_bytes() for name in ("configurations.json", "placements.json"))
-    expected = vectors_json(build_vectors(load_table(TABLES), hashlib.sha256(data).hexdigest(),
+    data, placements = ((TABLES / name).read_bytes() for name in ("pinwheel/configurations.json", "placements.json"))
+    expected = vectors_json(build_vectors(load_pinwheel(TABLES), hashlib.sha256(data).hexdigest(),
                                           json.loads(placements), hashlib.sha256(placements).hexdigest()))
     assert (TABLES / "vectors.json").read_text() == expected, "run `pinsym vectors`"
 
 
 def test_regeneration_is_byte_identical_and_sums_cover_the_vectors(table_dir, tmp_path_factory):
     write_vectors(table_dir)
-    first = {p.name: p.read_bytes() for p in table_dir.iterdir()}
+    first = {p.name: p.read_bytes() for p in table_dir.iterdir() if p.is_file()}
     write_vectors(table_dir)
-    assert {p.name: p.read_bytes() for p in table_dir.iterdir()} == first
+    assert {p.name: p.read_bytes() for p in table_dir.iterdir() if p.is_file()} == first
     assert first["vectors.json"] == (TABLES / "vectors.json").read_bytes()
     assert [line.split("  ")[1] for line in first["SHA256SUMS"].decode().splitlines()] == sorted(
         [*TABLE_FILES, "vectors.json"])
@@ -136,8 +138,7 @@ def test_placements_for_another_table_are_refused(table_dir):
 
 def test_every_step_has_the_chirality_its_corners_say(committed):
     """The tile's orientation in the start frame times the start's chirality is its own chirality."""
-    table = load_table(TABLES)
-    rows = table["configurations"]
+    rows = load_pinwheel(TABLES)["configurations"]
     for vector in committed["subdivision"]:
         for step in vector["steps"]:
             (ax, ay), (bx, by), (cx, cy) = (map(Fraction, step[k]) for k in "ABC")
@@ -161,6 +162,12 @@ def test_cli_vectors_refuses_a_bad_table_directory(tmp_path, capsys):
 
 
 def test_cli_check_table_accepts_the_committed_table(capsys):
-    assert main(["check-table", str(TABLES / "configurations.json")]) == 0
+    assert main(["check-table", str(TABLES / "pinwheel" / "configurations.json")]) == 0
     out = capsys.readouterr().out
-    assert out.count("\n") == 1 and ": OK: pinsym.configurations/2, 108 configurations" in out
+    assert out.count("\n") == 1 and ": ok (108 configurations of pinwheel, schema pinsym.system/1" in out
+
+
+def test_the_vectors_name_the_table_they_hold_for(committed):
+    data = (TABLES / "pinwheel" / "configurations.json").read_bytes()
+    assert committed["table"] == {"file": "pinwheel/configurations.json", "schema": "pinsym.system/1",
+                                  "sha256": hashlib.sha256(data).hexdigest(), "count": 108}

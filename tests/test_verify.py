@@ -6,9 +6,9 @@ import pytest
 
 from pinsym import verify as verify_module
 from pinsym.symbolic.closure import closure
-from pinsym.geometry.collars import configuration_collars
 from pinsym.symbolic.graph import canonical_order, configuration_graph, frequencies, substitution_matrix
-from pinsym.tables.directory import build_table, write_tables
+from pinsym.tables.systems import build_system_table, enumerate_system, write_system_table
+from pinsym.tilings import load
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -74,12 +74,11 @@ def test_verify_refuses_shallow_depths(enumeration):
         verify_module.verify(table, order, matrix, freqs, depth=2)
 
 
-def test_committed_tables_are_what_the_code_generates(enumeration, tmp_path):
-    _, graph, order, _, _ = enumeration
-    write_tables(build_table(graph, configuration_collars(order)), tmp_path)
-    for name in ("configurations.json", "configurations.csv", "schema.json"):
-        assert (tmp_path / name).read_bytes() == (ROOT / "tables" / name).read_bytes(), \
-            f"tables/{name} is stale: regenerate with `pinsym enumerate`"
+def test_committed_table_is_what_the_code_generates(tmp_path):
+    write_system_table(build_system_table(enumerate_system(load("pinwheel"))), tmp_path)
+    for name in ("configurations.json", "SHA256SUMS"):
+        assert (tmp_path / "pinwheel" / name).read_bytes() == (ROOT / "tables" / "pinwheel" / name).read_bytes(), \
+            f"tables/pinwheel/{name} is stale: regenerate with `pinsym enumerate`"
 
 
 def test_default_verification_at_depth_8_passes(enumeration):

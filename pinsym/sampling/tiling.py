@@ -184,7 +184,8 @@ TABLE_CACHE = 8
 
 
 def load_tiling(path=None) -> Tiling:
-    """The tiling of the shipped ``pinwheel/configurations.json`` (or of ``path``, a file or its directory).
+    """The tiling of the shipped ``pinwheel/configurations.json`` (or of ``path``: a table file, its
+    directory, or a directory holding ``pinwheel/configurations.json``).
 
     Checked once per table per process, cached under the file's sha256 (an edited file is checked
     afresh; a file whose inode, size, mtime and ctime are unchanged since it was checked is not
@@ -196,9 +197,10 @@ def load_tiling(path=None) -> Tiling:
         path = os.fspath(DEFAULT_TABLE if path is None else path)
     except TypeError:
         raise TypeError(f"table must be a path to a table file or its directory, got {_shown(path)}") from None
-    if os.path.isdir(path):
-        path = os.path.join(path, "configurations.json")
-    from ..tables.directory import load_cached, sums_state  # a FIFO or a device is refused, never read
+    from ..tables.directory import load_cached, sums_state, table_file  # a FIFO or a device is refused, never read
+
+    if os.path.isdir(path):  # a table's directory, or one holding the pinwheel's (as tables/ does)
+        path = str(table_file(path))
     from ..tables.reading import parse_json
 
     signature = file_signature(path)  # unchanged since it was last checked: not read again

@@ -26,6 +26,7 @@ __all__ = [
     "load_cached",
     "read_file",
     "sums_state",
+    "table_file",
     "unique_keys",
     "update_table_dir",
     "write_sums",
@@ -38,6 +39,16 @@ DATA_SUFFIXES = (".json",)  # the files SHA256SUMS covers
 
 def _sha256(path: Path) -> str:
     return hashlib.sha256(read_file(path)).hexdigest()
+
+
+def table_file(path) -> Path:
+    """The table file a path names: the file itself, ``DIR/configurations.json``, or, for a table
+    directory holding the pinwheel's (as ``tables/`` does), ``DIR/pinwheel/configurations.json``."""
+    path = Path(path)
+    if not path.is_dir():
+        return path
+    own = path / JSON_NAME
+    return own if os.path.lexists(own) or not (path / "pinwheel" / JSON_NAME).is_file() else path / "pinwheel" / JSON_NAME
 
 
 def update_table_dir(directory, files: dict) -> list[Path]:

@@ -26,7 +26,7 @@ from pinsym.exact import quadratic
 from pinsym.exact.text import shorten
 from pinsym.geometry.substitution import NAME_PATTERN, System, build, parse_description, patch_cost
 from pinsym.geometry.symmetries import orientations, symmetry_groups
-from pinsym.tables.directory import JSON_NAME, SUMS_NAME, TableError, check_sums, read_file, unique_keys, update_table_dir
+from pinsym.tables.directory import JSON_NAME, SUMS_NAME, TableError, check_sums, read_file, table_file, unique_keys, update_table_dir
 from pinsym.tables.reading import parse_json
 from pinsym.symbolic.derived import add_rule, closure_from, frequencies, graph, graph_summary, qtext
 
@@ -334,11 +334,18 @@ def system_table_json(table: dict) -> str:
 def write_system_table(table: dict, out_dir) -> list[Path]:
     """Write ``<out_dir>/<system>/configurations.json`` and its SHA256SUMS as one unit (the directory
     is replaced whole, :func:`pinsym.tables.directory.update_table_dir`): an interrupt leaves the old
-    table with its old sums."""
+    table with its old sums. The schema's JSON Schema goes beside the tables, ``<out_dir>/schema.json``
+    (the same bytes for every table, so it is rewritten only when missing or different)."""
+    from pinsym.tables.schema import SCHEMA_FILE, schema_json
+
     name = table["system"]["name"]
     if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
         raise ValueError(f"{shorten(repr(name))} is not a tiling name, so it cannot name a directory in {out_dir}")
-    return update_table_dir(Path(out_dir) / name, {JSON_NAME: system_table_json(table).encode("utf-8")})
+    written = update_table_dir(Path(out_dir) / name, {JSON_NAME: system_table_json(table).encode("utf-8")})
+    schema, path = schema_json().encode("utf-8"), Path(out_dir) / SCHEMA_FILE
+    if not (path.is_file() and path.read_bytes() == schema):
+        written += update_table_dir(out_dir, {SCHEMA_FILE: schema})
+    return written
 
 
 def is_system_table(path) -> bool:
@@ -358,9 +365,12 @@ def _parse_real(text: str, d: int, where: str) -> tuple[Fraction, Fraction]:
     m = re.fullmatch(r"(?:(-?\d+(?:/\d+)?)(?=[+-]|$))?(?:([+-])?(?:(\d+(?:/\d+)?)\*)?sqrt" + str(d) + r")?", text)
     if d == 1 or "sqrt" not in text:
         try:
-            return Fraction(text), Fraction(0)
+            value = Fraction(text)
         except (ValueError, ZeroDivisionError):
             raise ValueError(f"{where}: not an exact number: {text!r}") from None
+        if str(value) != text:
+            raise ValueError(f"{where}: not in canonical form: {text!r} (write {str(value)!r})")
+        return value, Fraction(0)
     if not m:
         raise ValueError(f"{where}: not an exact number of Q(sqrt{d}): {text!r}")
     a = Fraction(m.group(1) or 0)
@@ -395,9 +405,7 @@ def _string_of_collar(system: System, groups, q: int, reflected: bool, collar, w
 def check_system_table(path, derive: bool = True) -> str:
     """What ``pinsym check-table`` prints for a table :func:`load_system_table` accepts."""
     table = load_table(path, derive=derive)
-    path = Path(path)
-    path = path / JSON_NAME if path.is_dir() else path
-    return (f"{path}: ok ({table['count']} configurations of {table['system']['name']}, schema {SCHEMA_NAME}"
+    return (f"{table_file(path)}: ok ({table['count']} configurations of {table['system']['name']}, schema {SCHEMA_NAME}"
             + ("; equal to the table its description derives)" if derive else ")"))
 
 
@@ -421,14 +429,13 @@ def load_table(path=None, derive: bool = False) -> dict:
         from pinsym.tables.shipped import shipped_file
 
         path = shipped_file(SYSTEM_TABLE)
-    path = Path(path)
-    path = path / JSON_NAME if path.is_dir() else path
+    path = table_file(path)
     data = read_file(path)
+    if not os.path.lexists(path.parent / SUMS_NAME):  # a dangling link, a loop or a directory is no absence
+        raise ValueError(f"{path}: no {SUMS_NAME} beside it")
+    check_sums(path.parent, path.name)  # a damaged file is named by its checksum before its JSON is read
     table = parse_json(data, str(path), object_pairs_hook=unique_keys)
     text = data.decode("utf-8")
-    if not os.path.lexists(path.parent / SUMS_NAME):
-        raise ValueError(f"{path}: no {SUMS_NAME} beside it")
-    check_sums(path.parent, path.name)
     _check_form(table, path)
     system = parse_description(table.get("system"), f"{path}: system")
     if path.parent.name != system.name:  # a table names its directory, as pinsym enumerate --tiling writes it
@@ -524,9 +531,15 @@ def _check_form(table, path) -> None:
     for key, expected in _TABLE_FIELDS.items():
         if not kind(table.get(key), expected):
             raise ValueError(f"{path}: {key} must be a JSON {_JSON_TYPE[expected]}")
+    unknown = sorted(set(table) - set(_TABLE_FIELDS) - {"conventions"})
+    if unknown:  # a field this reader does not know may change the meaning of those it does
+        raise ValueError(f"{path}: unexpected field {shorten(repr(unknown[0]))} (schema {SCHEMA_NAME})")
     for i, row in enumerate(table["configurations"]):
         if not isinstance(row, dict):
             raise ValueError(f"{path}: configurations[{i}] must be a JSON object")
+        unknown = sorted(set(row) - set(_ROW_FIELDS) - {"collar", "child_maps"})
+        if unknown:
+            raise ValueError(f"{path}: configurations[{i}] has an unexpected field {shorten(repr(unknown[0]))}")
         for key, expected in _ROW_FIELDS.items():
             if not kind(row.get(key), expected):
                 raise ValueError(f"{path}: configurations[{i}].{key} must be a JSON {_JSON_TYPE[expected]}")
