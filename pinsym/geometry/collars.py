@@ -13,14 +13,13 @@ when those coordinates agree, which is how the string/neighbourhood bijection is
 from __future__ import annotations
 
 from dataclasses import dataclass
-from fractions import Fraction
 
 import numpy as np
 
 from .backends import row_ids
 from .reader import read_patch
 
-__all__ = ["Collars", "collars", "collar_text", "configuration_collars"]
+__all__ = ["Collars", "collars"]
 
 
 @dataclass
@@ -87,40 +86,3 @@ def collars(patch, reading=None) -> Collars:
 
 def _fits(values: np.ndarray) -> bool:
     return len(values) == 0 or max(abs(int(values.max())), abs(int(values.min()))) < 2**62
-
-
-def collar_text(shape: tuple, denominator: int) -> list[dict]:
-    """A collar as plain data: each neighbour's chirality in the tile's frame and exact corners."""
-    out = []
-    for ax, ay, bx, by, cx, cy in shape:
-        q = [Fraction(v, denominator) for v in (ax, ay, bx, by, cx, cy)]
-        chir = (q[2] - q[0]) * (q[5] - q[1]) - (q[3] - q[1]) * (q[4] - q[0])
-        text = [str(v) for v in q]
-        out.append({"chirality": "+" if chir > 0 else "-", "A": text[0:2], "B": text[2:4], "C": text[4:6]})
-    return sorted(out, key=lambda t: (t["A"], t["B"], t["C"]))
-
-
-def configuration_collars(strings, max_depth: int = 8) -> dict[str, list[dict]]:
-    """The collar of each configuration, read off the shallowest patch of P showing them all.
-
-    Every tile with a given string has the same collar (the bijection check), so the result does
-    not depend on which tile or which depth supplies it. Raises ValueError if a string is absent.
-    """
-    from .patches import build_patch
-
-    wanted = set(strings)
-    for depth in range(2, max_depth + 1):
-        patch = build_patch(depth)
-        found = collars(patch)
-        reading = found.reading
-        if wanted <= set(reading.names):
-            break
-    else:
-        missing = sorted(wanted - set(reading.names))
-        raise ValueError(f"{len(missing)} configurations never occur in a depth-{max_depth} patch, e.g. {missing[0]!r}")
-    out = {}
-    for tile in np.nonzero(reading.tile_complete)[0].tolist():
-        name = reading.names[reading.string_ids[tile]]
-        if name in wanted and name not in out:
-            out[name] = collar_text(found.shapes[found.collar_ids[tile]], found.denominator)
-    return out
