@@ -5,9 +5,11 @@
 // points (density cases included, which the command line cannot take). Given (or by default, after
 // samples.json) a pinsym.system-samples/1 file, tables/system-samples.json: per system its tables'
 // sha256, the doubles of section 13.3 (and 13.10's), the placements' offsets, then each case's first
-// root, word count and points, density cases included (sample-system.mjs).
+// root, word count and points, density cases included (sample-system.mjs). The pinwheel's vectors
+// are replayed on the table they record (table.file, beside samples.json: the pinwheel's
+// pinsym.system/1 table, pinwheel/configurations.json), or on TABLE when it is given.
 //
-//   node consumers/js/check-samples.mjs [tables/samples.json | tables/system-samples.json]
+//   node consumers/js/check-samples.mjs [tables/samples.json [TABLE] | tables/system-samples.json]
 //
 // One line per failure, last line `N passed, M failed`; exit 0 only when none failed.
 
@@ -20,6 +22,7 @@ import { sampleSystem, systemChildOrder, systemDoubles, systemOffsets, unitRoots
 
 const TABLES = join(dirname(fileURLToPath(import.meta.url)), "..", "..", "tables");
 const files = process.argv[2] ? [process.argv[2]] : [join(TABLES, "samples.json"), join(TABLES, "system-samples.json")];
+const tableArg = process.argv[3];
 const docs = files.map((file) => {
   let doc;
   try {
@@ -122,9 +125,10 @@ function checkSystems(doc, tables) {
 
 function checkPinwheel(doc, tables) {
   // the vectors hold for the table and placements whose sha256 they record
-  for (const key of ["table", "placements"]) {
-    const digest = sha256(join(tables, String(doc[key]?.file)));
-    check(digest !== null && digest === doc[key]?.sha256, `${doc[key]?.file} is not the file the vectors were made for`);
+  const table = tableArg ?? join(tables, String(doc.table?.file));
+  for (const [key, file] of [["table", table], ["placements", join(tables, String(doc.placements?.file))]]) {
+    const digest = sha256(file);
+    check(digest !== null && digest === doc[key]?.sha256, `${file} is not the file the vectors were made for`);
   }
 
   for (const st of doc.stream) {
@@ -137,7 +141,11 @@ function checkPinwheel(doc, tables) {
   }
 
   for (const [name, used] of Object.entries(doc.placements_used)) {
-    const { offsets, digits } = rankDigitsFor(name, tables);
+    let offsets, digits;
+    try { ({ offsets, digits } = rankDigitsFor(name, tables, table)); } catch (error) {
+      check(false, `placement ${name}: ${error.message}`);
+      continue;
+    }
     check(same(offsets, used.offsets), `placement ${name}: offsets`);
     const wrong = digits.map((d, c) => (same(d, used.rank_digits[c]) ? -1 : c)).filter((c) => c >= 0);
     check(wrong.length === 0, `placement ${name}: rank digits of configurations ${wrong.join(", ")}`);
@@ -145,5 +153,5 @@ function checkPinwheel(doc, tables) {
 
   doc.cases.forEach((c, i) => checkCase(
     `case ${i} (n ${c.n}, seed ${c.seed}, ${c.placement}${c.density ? ", density" : ""})`,
-    c, () => sample(c.n, BigInt(c.seed), { window: c.window, placement: c.placement, density: c.density, tables })));
+    c, () => sample(c.n, BigInt(c.seed), { window: c.window, placement: c.placement, density: c.density, tables, table })));
 }

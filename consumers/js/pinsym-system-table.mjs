@@ -18,7 +18,7 @@
 import { statSync } from "node:fs";
 import { basename, dirname, join } from "node:path";
 import { pathToFileURL } from "node:url";
-import { ONE, ZERO, add, eq, format, mul, rat, sign, sub } from "./pinsym-table.mjs";
+import { ONE, ZERO, eq, format, rat } from "./rational.mjs";
 import * as input from "./read-input.mjs";
 import { Geometry, GeometryError, checkChildren, checkStrings, qAdd, qMul, qSign, starsFromCollars } from "./system-geometry.mjs";
 
@@ -57,15 +57,17 @@ export function parseQd(text, d, where) {
 }
 const SUPPORTED = { 3: 1, 4: 1, 6: 1, 5: 5, 10: 5, 8: 2, 12: 3 };
 
-export function checkSystemTable(path) {
+// The checked table of PATH (a file, or the directory holding configurations.json): { table, file,
+// bytes }, the bytes those the checks read.
+export function loadSystemTable(path) {
   let file = path;
   try { if (statSync(path).isDirectory()) file = join(path, "configurations.json"); } catch { fail(`${path}: cannot read`); }
-  let t, text;
+  let t, text, bytes;
   try {
-    const bytes = input.readRegular(file);
+    bytes = input.readRegular(file, basename(file));
     if (!input.sumsPresent(dirname(file))) fail(`${file}: no SHA256SUMS beside it`);
     input.checkSums(dirname(file), basename(file));
-    ({ doc: t, text } = input.parseJsonObject(bytes, file));
+    ({ doc: t, text } = input.parseJsonObject(bytes, basename(file)));
   } catch (error) {
     if (error instanceof input.InputError) fail(`${file}: ${error.message}`);
     throw error;
@@ -132,7 +134,12 @@ export function checkSystemTable(path) {
     if (error instanceof TypeError) fail(`${file}: not a system table: ${error.message}`);  // a field of the wrong shape
     throw error;
   }
-  return `OK ${file}: ${rows.length} configurations of ${sys.name}, eigenvalue ${t.area_factor}, strings, children and vertex stars read off the collars`;
+  return { table: t, file, bytes };
+}
+
+export function checkSystemTable(path) {
+  const { table: t, file } = loadSystemTable(path);
+  return `OK ${file}: ${t.count} configurations of ${t.system.name}, eigenvalue ${t.area_factor}, strings, children and vertex stars read off the collars`;
 }
 
 if (import.meta.url === pathToFileURL(process.argv[1] || "").href) {

@@ -1,9 +1,11 @@
 // run-vectors.mjs: check every conformance vector of tables/vectors.json against this consumer.
 //
-//   node consumers/js/run-vectors.mjs tables/vectors.json [configurations.json]
+//   node consumers/js/run-vectors.mjs tables/vectors.json [TABLE]
 //
-// The table defaults to the file the vectors name (table.file), beside vectors.json. Prints one
-// line per failure, then `N passed, M failed` alone on the last line; exits 0 only when none failed.
+// The table, the pinwheel's pinsym.system/1 table read in the paper's numbering (pinwheel-view.mjs),
+// defaults to the file the vectors name (table.file, relative to vectors.json's directory:
+// pinwheel/configurations.json). Prints one line per failure, then `N passed, M failed` alone on
+// the last line; exits 0 only when none failed.
 
 import { createHash } from "node:crypto";
 import { dirname, join } from "node:path";
@@ -11,13 +13,13 @@ import { dirname, join } from "node:path";
 import { InputError, parseJsonObject, readRegular } from "./read-input.mjs";
 
 import {
-  TableError, ZERO, add, child, cornerValues, corners, format, loadPlacements, loadTable, parseOffset, placed,
-  samplePoints, sign, start, sub,
-} from "./pinsym-table.mjs";
+  TableError, child, cornerValues, corners, loadPinwheel, loadPlacements, placed, samplePoints, start,
+} from "./pinwheel-view.mjs";
+import { ZERO, add, format, parseOffset, sign, sub } from "./rational.mjs";
 
 const [vectorsPath, tableArg] = process.argv.slice(2);
 if (!vectorsPath) {
-  process.stderr.write("usage: node run-vectors.mjs VECTORS.json [TABLE.json]\n");
+  process.stderr.write("usage: node run-vectors.mjs VECTORS.json [TABLE]\n");
   process.exit(2);
 }
 
@@ -42,11 +44,11 @@ try {
   finish();
 }
 check(vectors.schema === "pinsym.vectors/1", `vectors schema is ${JSON.stringify(vectors.schema)}`);
-const tablePath = tableArg ?? join(dirname(vectorsPath), vectors.table?.file ?? "configurations.json");
+const tablePath = tableArg ?? join(dirname(vectorsPath), String(vectors.table?.file));
 
 let table;
 try {
-  table = loadTable(tablePath);
+  table = loadPinwheel(tablePath);
   check(true, "table");
 } catch (error) {
   if (!(error instanceof TableError)) throw error;
@@ -55,7 +57,6 @@ try {
 }
 const digest = createHash("sha256").update(readRegular(tablePath)).digest("hex");
 check(digest === vectors.table.sha256, `the vectors are for table sha256 ${vectors.table.sha256}, not ${digest}`);
-check(table.count === vectors.table.count && table.schema === vectors.table.schema, "table count or schema differ from the vectors'");
 
 // Subdivision: ids and exact corners along each path, and the ids from the mirror start.
 vectors.subdivision.forEach((v, n) => {
@@ -103,7 +104,7 @@ vectors.mirrors.forEach((v) => {
 // Samples: every descendant's point S(F(offsets[c])), exact, against decimals within the tolerance.
 const samples = vectors.samples;
 if (samples.vectors.length > 0) {
-  const placementsPath = join(dirname(tablePath), samples.placements.file);
+  const placementsPath = join(dirname(vectorsPath), samples.placements.file);
   let placements;
   try {
     placements = loadPlacements(placementsPath, table);

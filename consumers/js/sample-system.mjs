@@ -12,9 +12,9 @@
 import { createHash } from "node:crypto";
 import { statSync } from "node:fs";
 import { join } from "node:path";
-import { checkSystemTable, parseQd, TableError } from "./pinsym-system-table.mjs";
+import { loadSystemTable, parseQd, TableError } from "./pinsym-system-table.mjs";
 import { InputError, parseJsonObject, readRegular } from "./read-input.mjs";
-import { add, mul, sub } from "./pinsym-table.mjs";
+import { add, mul, sub } from "./rational.mjs";
 import { DEFAULT_TABLES, Stream, aspectBox, bySize, checkBorder, checkGrid, dbl, densityGrid, down, exact, uniformDirection } from "./sample.mjs";
 
 export const SYSTEM_PLACEMENTS = ["centroid", "optimized", "large-n"];
@@ -69,10 +69,8 @@ const cache = new Map();
 export function systemDoubles(tiling, tables = DEFAULT_TABLES) {
   const dir = join(tables, tiling);
   if (cache.has(dir)) return cache.get(dir);
-  const file = join(dir, "configurations.json");
-  checkSystemTable(dir);  // SHA256SUMS, canonical form, children, frequencies: as pinsym checks
-  const bytes = readRegular(file);
-  const t = parseJsonObject(bytes, file).doc;
+  // SHA256SUMS, canonical form, children, frequencies: as pinsym checks
+  const { table: t, file, bytes } = loadSystemTable(dir);
   const sys = t.system, n = sys.field, d = SUPPORTED[n], roots = unitRoots(n);
   const names = sys.prototiles.map((p) => p.name);
   const protos = sys.prototiles.map((p) => {

@@ -6,17 +6,22 @@
 //   node consumers/js/sample.mjs N SEED --tiling NAME [--window ...] [--placement NAME] [--order path|progressive]   (§13: sample-system.mjs)
 //
 // prints one point per line, `x y`, each coordinate as C's %.17g (pinsym's .txt format). As a
-// module: `sample(n, seed, {window, placement, density, tables})` returns {x, y} Float64Arrays;
-// `density` is a grid (rows of non-negative numbers, row 0 at the top), SAMPLER.md section 9.
+// module: `sample(n, seed, {window, placement, density, tables, table})` returns {x, y}
+// Float64Arrays; `density` is a grid (rows of non-negative numbers, row 0 at the top), SAMPLER.md
+// section 9; `tables` the directory of placements.json, `table` the pinwheel's pinsym.system/1
+// table (default: tables/pinwheel/configurations.json), read in the paper's numbering (§3,
+// pinwheel-view.mjs).
 // Section numbers below (§) are SAMPLER.md's.
 
 import { readFileSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { fileURLToPath, pathToFileURL } from "node:url";
-import { loadTable, loadPlacements, rat, mul, sub, add, TableError } from "./pinsym-table.mjs";
+import { loadPinwheel, loadPlacements, TableError } from "./pinwheel-view.mjs";
+import { rat, mul, sub, add } from "./rational.mjs";
 
 const HERE = dirname(fileURLToPath(import.meta.url));
 export const DEFAULT_TABLES = join(HERE, "..", "..", "tables");
+export const PINWHEEL_TABLE = join("pinwheel", "configurations.json");  // in the tables directory
 export const PLACEMENTS = ["optimized", "large-n", "centroid", "fixed-point", "vertex"];
 
 // ---------------------------------------------------------------------------------------------
@@ -115,9 +120,10 @@ function pick(weights, z) {
 
 const cache = new Map();
 
-function loadModel(tablesDir) {
-  if (cache.has(tablesDir)) return cache.get(tablesDir);
-  const table = loadTable(join(tablesDir, "configurations.json"));
+function loadModel(tablesDir, tablePath) {
+  const at = `${tablesDir}\0${tablePath}`;
+  if (cache.has(at)) return cache.get(at);
+  const table = loadPinwheel(tablePath);
   const { prototile: P, maps, frequency } = table.exact;
   const count = table.count;
   const corner = (k) => P[k].map(dbl);
@@ -152,7 +158,7 @@ function loadModel(tablesDir) {
     parentWeights[children[p][k]].push(W[p]);
   }
   const model = { tablesDir, table, count, A, B, C, alpha, M, O, N, T, children, plus, D, W, parents, parentWeights, placements: new Map() };
-  cache.set(tablesDir, model);
+  cache.set(at, model);
   return model;
 }
 
@@ -571,12 +577,12 @@ function checkWindow(window) {
   return [x0, y0, x1, y1];
 }
 
-// sample(n, seed, {window, placement, density, tables}) -> {x, y, roots, words}
+// sample(n, seed, {window, placement, density, tables, table}) -> {x, y, roots, words}
 // §2: "auto" is optimized below 65,536 points, large-n from there.
 export const LARGE_N_FROM = 65536;
 export function bySize(n) { return n >= LARGE_N_FROM ? "large-n" : "optimized"; }
 
-export function sample(n, seed, { window = null, placement = "auto", density = null, tables = DEFAULT_TABLES } = {}) {
+export function sample(n, seed, { window = null, placement = "auto", density = null, tables = DEFAULT_TABLES, table = join(tables, PINWHEEL_TABLE) } = {}) {
   if (!Number.isInteger(n) || n < 1 || n > 1e8) throw new RangeError("n must be an integer, 1 <= n <= 10^8");
   if (placement === "auto") placement = bySize(n);
   const s = BigInt(seed);
@@ -584,7 +590,7 @@ export function sample(n, seed, { window = null, placement = "auto", density = n
   if (!PLACEMENTS.includes(placement)) throw new RangeError(`placement must be one of ${PLACEMENTS.join(", ")}, not ${JSON.stringify(placement)}`);
   const w = checkWindow(window);
   checkBorder(n, w);
-  const model = loadModel(tables);
+  const model = loadModel(tables, table);
   const pd = placementData(model, placement);
   const stream = new Stream(s);
   if (density == null) return sampleUniform(model, pd, n, stream, w);
@@ -592,8 +598,8 @@ export function sample(n, seed, { window = null, placement = "auto", density = n
 }
 
 // Rank digits per placement (to compare with samples.json).
-export function rankDigitsFor(placement, tables = DEFAULT_TABLES) {
-  const model = loadModel(tables);
+export function rankDigitsFor(placement, tables = DEFAULT_TABLES, table = join(tables, PINWHEEL_TABLE)) {
+  const model = loadModel(tables, table);
   const pd = placementData(model, placement);
   return { offsets: pd.offsets, digits: pd.digits };
 }

@@ -5,7 +5,7 @@
 // divided by s = sin(2 pi / n) > 0, both in Q(sqrt d) as pairs of BigInt rationals, so every
 // comparison is the sign of an element of Q(sqrt d), decided exactly.
 
-import { ONE, ZERO, add, mul, rat, sign, sub } from "./pinsym-table.mjs";
+import { ONE, ZERO, add, mul, rat, sign, sub } from "./rational.mjs";
 
 export class GeometryError extends Error {}
 const fail = (m) => { throw new GeometryError(m); };
