@@ -104,13 +104,14 @@ def random_density_case(rng):
 
 
 def check_density_cases(cases, tables):
-    """Run check-samples.mjs on a samples.json of ``cases`` beside copies of the table files:
-    '' when every check passes, else its failures."""
+    """Run check-samples.mjs on a samples.json of ``cases`` beside copies of the table files (the
+    pinwheel's system table, ``pinwheel/``, and ``placements.json``): '' when every check passes,
+    else its failures."""
     from pinsym.sampling.conformance import build_samples
 
     with tempfile.TemporaryDirectory() as tmp:
-        for name in ("configurations.json", "placements.json"):
-            shutil.copy(os.path.join(tables, name), tmp)
+        shutil.copytree(os.path.join(tables, "pinwheel"), os.path.join(tmp, "pinwheel"))
+        shutil.copy(os.path.join(tables, "placements.json"), tmp)
         doc = build_samples(tmp, cases=cases)
         with open(os.path.join(tmp, "samples.json"), "w", encoding="utf-8") as fh:
             json.dump(doc, fh)

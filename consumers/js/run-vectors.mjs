@@ -15,6 +15,7 @@ import { InputError, parseJsonObject, readRegular } from "./read-input.mjs";
 import {
   TableError, child, cornerValues, corners, loadPinwheel, loadPlacements, placed, samplePoints, start,
 } from "./pinwheel-view.mjs";
+import { SCHEMA_NAME } from "./pinsym-system-table.mjs";
 import { ZERO, add, format, parseOffset, sign, sub } from "./rational.mjs";
 
 const [vectorsPath, tableArg] = process.argv.slice(2);
@@ -57,6 +58,7 @@ try {
 }
 const digest = createHash("sha256").update(readRegular(tablePath)).digest("hex");
 check(digest === vectors.table.sha256, `the vectors are for table sha256 ${vectors.table.sha256}, not ${digest}`);
+check(table.count === vectors.table.count && SCHEMA_NAME === vectors.table.schema, "table count or schema differ from the vectors'");
 
 // Subdivision: ids and exact corners along each path, and the ids from the mirror start.
 vectors.subdivision.forEach((v, n) => {
