@@ -35,16 +35,16 @@ function insideTriangle(p, [a, b, c]) {  // closed triangle, either orientation
 // The paper view of a system/1 table `t` already checked by pinsym-system-table.mjs (SAMPLER.md
 // section 3): { prototile, child_maps, count, configurations: [{ id, string, chirality, mirror,
 // children, frequency }] in paper id order }, with the exact values attached (non-enumerable
-// `exact`). Refuses a table the rule does not fit: the pinwheel's sampler knows one prototile with
-// points A, B, C, D, five children of area 1/5 inside it, and every configuration paired with its
-// mirror image.
+// `exact`). Refuses a table the rule does not fit (SAMPLER.md section 3): the pinwheel's sampler
+// knows one prototile of Q(i) with corners A, B, C, five children of area 1/5 inside it, placed by
+// the substitution's maps, area factor 5, and every configuration paired with its mirror image.
 export function paperView(t, where = "table") {
   const sys = t.system;
   const not = (what) => fail(`${where}: not the pinwheel's table: ${what}`);
   if (sys.field !== 4) not(`field ${sys.field}, not 4 (Q(i))`);
   if (sys.prototiles.length !== 1) not(`${sys.prototiles.length} prototiles, not one`);
   const [{ name, points }] = sys.prototiles;
-  if (points.map(([s]) => s).join("") !== "ABCD") not(`prototile ${name}'s points are ${points.map(([s]) => s).join(", ")}, not A, B, C, D`);
+  if (!["A", "B", "C"].every((c) => points.some(([s]) => s === c))) not(`prototile ${name} has no point A, B or C`);
   const slots = sys.substitution[name];
   if (slots.length !== 5 || slots.some((slot) => slot.tile !== name)) not(`${name} has ${slots.length} children, not five copies of itself`);
   if (t.area_factor !== "5") not(`area factor ${t.area_factor}, not 5`);
