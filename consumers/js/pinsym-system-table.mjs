@@ -58,7 +58,7 @@ export function parseQd(text, d, where) {
 const SUPPORTED = { 3: 1, 4: 1, 6: 1, 5: 5, 10: 5, 8: 2, 12: 3 };
 
 // The checked table of PATH (a file, or the directory holding configurations.json): { table, file,
-// bytes }, the bytes those the checks read.
+// bytes }, the bytes being those the checks read.
 export function loadSystemTable(path) {
   let file = path;
   try { if (statSync(path).isDirectory()) file = join(path, "configurations.json"); } catch { fail(`${path}: cannot read`); }
