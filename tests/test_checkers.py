@@ -12,6 +12,7 @@ import copy
 import importlib.util
 import io
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -60,7 +61,7 @@ def write_system(table, directory: Path) -> Path:
     """The table with a fresh SHA256SUMS beside it, so that only the checks of the content can refuse
     it, in a directory named as its system (where pinsym check-table looks for it)."""
     directory = directory / table["system"]["name"] if isinstance(table.get("system"), dict) else directory
-    directory.mkdir(exist_ok=True)
+    directory.mkdir(parents=True, exist_ok=True)
     path = directory / "configurations.json"
     path.write_text(json.dumps(table, indent=1, ensure_ascii=False) + "\n", encoding="utf-8")
     write_sums(directory)
@@ -282,6 +283,22 @@ def test_every_damage_is_refused_with_one_line_and_exit_2(damage, name, checker,
     code, out, err = run(CHECKERS[checker], write_system(table, tmp_path))
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and err.endswith("\n") and len(err) > 20, err
+
+
+@pytest.mark.skipif(shutil.which("node") is None, reason="node is not installed")
+@pytest.mark.parametrize("name", ["pinwheel", "chair"])
+def test_the_javascript_consumer_refuses_every_damage(name, tmp_path):
+    """The third checker, written from tables/README.md alone: every kind of damage above, one line, exit 2."""
+    refused = []
+    for damage in DAMAGE:
+        table = system_table(name)
+        damage(table)
+        result = subprocess.run(["node", str(ROOT / "consumers" / "js" / "pinsym-system-table.mjs"),
+                                 str(write_system(table, tmp_path / damage.__name__))],
+                                capture_output=True, text=True, timeout=120)
+        if result.returncode == 2 and result.stdout == "" and result.stderr.count("\n") == 1:
+            refused.append(damage.__name__)
+    assert refused == [d.__name__ for d in DAMAGE]
 
 
 def test_the_independent_checker_holds_the_pinwheel_to_design_md(tmp_path):
