@@ -145,7 +145,8 @@ def test_the_short_descent_computes_the_doubles_the_array_descent_does(seed, n):
     tiling = _as_tiling(None)
     layout = S._layout(tiling, "optimized")
     root, height = S._draw_root(tiling, C._check_seed(seed), 1 / n, C.UNIT_WINDOW, 8)
-    short, left = S._descend_short(layout, root, height - 4, C.UNIT_WINDOW)
+    rows, left = S._descend_rows(layout, root.rows(), height - 4, C.UNIT_WINDOW)
+    short = S._Tiles.from_rows(rows)
     arrays = root
     for _ in range(height - 4 - left):
         digit = layout.digits[arrays.cfg].ravel()

@@ -7,6 +7,7 @@ from __future__ import annotations
 import itertools
 import math
 import weakref
+from bisect import bisect_right
 from dataclasses import dataclass, field
 from fractions import Fraction
 from functools import lru_cache
@@ -70,6 +71,12 @@ class _Layout:
     digits: np.ndarray
     tables: dict = field(default_factory=dict)
     contained: bool = False  # every offset in the closed prototile, so every leaf point in its tile
+
+    def scalar_digits(self) -> list:
+        """``digits`` as Python lists, for :func:`_descend_rows`."""
+        if "digits" not in self.tables:
+            self.tables["digits"] = self.digits.tolist()
+        return self.tables["digits"]
 
     def _subtree(self, levels: int, trace: bool = False):
         """Per depth j = 0..levels: every configuration's depth-j descendants (in its own frame,
@@ -169,6 +176,16 @@ class _Tiles:
     def __len__(self):
         return len(self.cfg)
 
+    @staticmethod
+    def from_rows(rows) -> "_Tiles":
+        """Tiles from rows ``(a, b, c, d, e, f, cfg, rank)`` of Python numbers, in one conversion
+        (an id is below 2**53, so exact as a double)."""
+        v = np.array(rows, dtype=float).reshape(-1, 8).T
+        return _Tiles(*v[:6], cfg=v[6].astype(np.int64), rank=v[7])
+
+    def rows(self) -> list:
+        return list(zip(*(v.tolist() for v in (self.a, self.b, self.c, self.d, self.e, self.f, self.cfg, self.rank))))
+
     def take(self, index) -> "_Tiles":
         return _Tiles(*(v[index] for v in (self.a, self.b, self.c, self.d, self.e, self.f,
                                             self.cfg, self.rank)),
@@ -207,11 +224,12 @@ def _cross(ux, uy, vx, vy):
 
 
 
-def _contains(tiling: Tiling, lin, off, window) -> bool:
+def _contains(prototile, lin, off, window) -> bool:
     """Whether the tile ``x -> lin x + off`` holds the window's corners strictly inside, by a margin
-    of 1e-9 of twice its area (SAMPLER.md, "Root"): edge cross products in doubles."""
+    of 1e-9 of twice its area (SAMPLER.md, "Root"): edge cross products in doubles (``prototile``
+    the corners A, B, C as Python floats)."""
     (l00, l01), (l10, l11) = lin
-    V = [(l00 * px + l01 * py + off[0], l10 * px + l11 * py + off[1]) for px, py in tiling.prototile]
+    V = [(l00 * px + l01 * py + off[0], l10 * px + l11 * py + off[1]) for px, py in prototile]
     (ax, ay), (bx, by), (cx, cy) = V
     area2 = _cross(bx - ax, by - ay, cx - ax, cy - ay)
     sign = 1.0 if area2 > 0 else -1.0
@@ -225,38 +243,64 @@ def _contains(tiling: Tiling, lin, off, window) -> bool:
 
 
 
-def _pick(cumulative, z) -> int:
-    """The first index whose cumulative weight exceeds ``z``."""
-    return next(i for i, w in enumerate(cumulative) if w > z)
+@dataclass(frozen=True)
+class _Scalars:
+    """The table as Python numbers, for the per-call scalar work (the root's climb, the first levels
+    of descent), where numpy's scalars make each operation ten times slower; the same doubles.
+    ``start`` and each parent list's weights are cumulative, so a pick is a bisection."""
+
+    start: list
+    parents: list  # per configuration: (parent ids, slots, cumulative weights)
+    inverses: list  # per slot: n00, n01, n10, n11, t0, t1
+    maps: list  # per slot: m00, m01, m10, m11, o0, o1
+    children: list
+    chirality: list
+    prototile: tuple  # (A, B, C), each (x, y)
+    proto_area: float
 
 
 
 @lru_cache(maxsize=8)
-def _lift_tables(tiling: Tiling):
-    """The parents and inverse child maps as Python numbers: the root's climb does a few scalar
-    operations a level, which numpy's scalars make ten times slower (the values are the same doubles)."""
-    parents = [tuple(np.asarray(v).tolist() for v in entry) for entry in tiling.parents]
-    inverses = [(*np.asarray(m).ravel().tolist(), *np.asarray(o).tolist()) for m, o in zip(tiling.inv_lin, tiling.inv_off)]
-    return parents, inverses
+def _scalars(tiling: Tiling) -> _Scalars:
+    return _Scalars(
+        start=list(itertools.accumulate(tiling.weights)),
+        parents=[tuple(np.asarray(v).tolist() for v in entry) for entry in tiling.parents],
+        inverses=[(*np.asarray(m).ravel().tolist(), *np.asarray(o).tolist())
+                  for m, o in zip(tiling.inv_lin, tiling.inv_off)],
+        maps=[(*m.ravel().tolist(), *o.tolist()) for m, o in zip(tiling.lin, tiling.off)],
+        children=tiling.children.tolist(),
+        chirality=tiling.chirality.tolist(),
+        prototile=tuple(map(tuple, tiling.prototile.tolist())),
+        proto_area=float(tiling.proto_area))
 
 
 
 def _draw_root(tiling: Tiling, stream, area: float, window, min_height: int, trace=None):
+    """:func:`_draw_root_row`'s root as tiles (arrays of one)."""
+    row, height = _draw_root_row(tiling, stream, area, window, min_height, trace)
+    return _Tiles.from_rows([row]), height
+
+
+
+def _draw_root_row(tiling: Tiling, stream, area: float, window, min_height: int, trace=None):
     """The supertile containing the window, drawn from the hull measure seen from the window centre
-    (SAMPLER.md, "Root"): returns ``(tiles, height)``, one tile ``height`` levels above tiles of
-    ``area``, its rank the stream's last draw. Every float operation is the one the spec names.
-    ``trace`` (a dict) receives the intermediate values, for the conformance vectors."""
+    (SAMPLER.md, "Root"): returns ``(row, height)``, the tile ``(a, b, c, d, e, f, cfg, rank)`` in
+    Python numbers ``height`` levels above tiles of ``area``, its rank the stream's last draw. Every
+    float operation is the one the spec names; a pick ("the first index whose cumulative weight
+    exceeds z") is ``bisect_right``. ``trace`` (a dict) receives the intermediate values, for the
+    conformance vectors."""
+    t = _scalars(tiling)
     x0, y0, x1, y1 = window
-    cfg = _pick(itertools.accumulate(tiling.weights), stream.below(sum(tiling.weights)))
+    cfg = bisect_right(t.start, stream.below(t.start[-1]))
     co, si = uniform_direction(stream)
     a, b = stream.uniform(), stream.uniform()
     if a + b > 1.0:
         a, b = 1.0 - a, 1.0 - b
-    (Ax, Ay), (Bx, By), (Cx, Cy) = tiling.prototile
+    (Ax, Ay), (Bx, By), (Cx, Cy) = t.prototile
     ux = Cx + a * (Ax - Cx) + b * (Bx - Cx)
     uy = Cy + a * (Ay - Cy) + b * (By - Cy)
-    sigma = math.sqrt(area / tiling.proto_area)
-    if tiling.chirality[cfg] > 0:
+    sigma = math.sqrt(area / t.proto_area)
+    if t.chirality[cfg] > 0:
         lin = ((sigma * co, -(sigma * si)), (sigma * si, sigma * co))
     else:  # the rotation after the reflection y -> -y
         lin = ((sigma * co, sigma * si), (sigma * si, -(sigma * co)))
@@ -265,16 +309,15 @@ def _draw_root(tiling: Tiling, stream, area: float, window, min_height: int, tra
     if trace is not None:
         trace.update(start_cfg=cfg, direction=[co, si], point=[a, b], start_map=[*lin[0], *lin[1], *off], slots=[])
     height = 0
-    parents, inverses = _lift_tables(tiling)
-    while height < min_height or not _contains(tiling, lin, off, window):
+    while height < min_height or not _contains(t.prototile, lin, off, window):
         if height >= MAX_HEIGHT:
             raise ValueError(f"no supertile within {MAX_HEIGHT} levels contains the window")
-        p_idx, k_idx, cum = parents[cfg]
-        j = _pick(cum, stream.below(cum[-1]))
+        p_idx, k_idx, cum = t.parents[cfg]
+        j = bisect_right(cum, stream.below(cum[-1]))
         k, cfg = k_idx[j], p_idx[j]
         if trace is not None:
             trace["slots"].append(k)
-        g00, g01, g10, g11, tx, ty = inverses[k]
+        g00, g01, g10, g11, tx, ty = t.inverses[k]
         (l00, l01), (l10, l11) = lin
         off = (off[0] + (l00 * tx + l01 * ty), off[1] + (l10 * tx + l11 * ty))
         lin = ((l00 * g00 + l01 * g10, l00 * g01 + l01 * g11), (l10 * g00 + l11 * g10, l10 * g01 + l11 * g11))
@@ -282,9 +325,7 @@ def _draw_root(tiling: Tiling, stream, area: float, window, min_height: int, tra
     rank = stream.uniform()
     if trace is not None:
         trace.update(height=height, root_cfg=cfg, root_map=[*lin[0], *lin[1], *off], root_rank=rank)
-    tiles = _Tiles(*(np.array([float(v)]) for v in (lin[0][0], lin[0][1], lin[1][0], lin[1][1], off[0], off[1])),
-                   cfg=np.array([cfg]), rank=np.array([rank]))
-    return tiles, height
+    return (*lin[0], *lin[1], *off, cfg, rank), height
 
 
 
@@ -358,9 +399,16 @@ def _descend_ranked(layout, tiles, levels, window):
     """``levels`` subdivisions keeping the tiles whose box meets the window, in rank order
     (ascending integer key): the children of tiles in rank order, sorted stably by their own digit,
     which is the new key's most significant one. While the list is short (a small sample's first
-    levels), in Python floats: the same operations in the same order, so the same doubles."""
+    levels), in Python floats (``_descend_rows``), then in arrays (``_descend_arrays``)."""
     if tiles.path is None and len(tiles) <= SHORT_LIST:
-        tiles, levels = _descend_short(layout, tiles, levels, window)
+        rows, levels = _descend_rows(layout, tiles.rows(), levels, window)
+        tiles = _Tiles.from_rows(rows)
+    return _descend_arrays(layout, tiles, levels, window)
+
+
+
+def _descend_arrays(layout, tiles, levels, window):
+    """:func:`_descend_ranked`'s levels in numpy arrays."""
     for _ in range(levels):
         digit = layout.digits[tiles.cfg].ravel()
         tiles = tiles.children(layout)
@@ -374,34 +422,35 @@ SHORT_LIST = 12  # tiles below which a level is cheaper in Python floats than in
 
 
 
-def _descend_short(layout, tiles, levels, window):
-    """:func:`_descend_ranked`'s levels while at most ``SHORT_LIST`` tiles are kept, as Python
-    floats (SAMPLER.md section 6, every operation in its order); returns the tiles reached and the
-    levels left."""
+def _descend_rows(layout, rows, levels, window):
+    """:func:`_descend_ranked`'s levels while at most ``SHORT_LIST`` tiles are kept, on rows
+    ``(a, b, c, d, e, f, cfg, rank)`` of Python floats (SAMPLER.md section 6, every operation in its
+    order; "the box meets the window" as "not all three corners beyond one side", the same test
+    without forming the box); returns the rows reached, in rank order, and the levels left."""
     t = layout.tiling
-    maps = [(l00, l01, l10, l11, o0, o1) for (l00, l01), (l10, l11), (o0, o1)
-            in zip(t.lin[:, 0].tolist(), t.lin[:, 1].tolist(), t.off.tolist())]
-    (ax, ay), (bx, by), (cx, cy) = t.prototile.tolist()
-    kids, digits = t.children.tolist(), layout.digits.tolist()
+    maps, kids, digits = _scalars(t).maps, _scalars(t).children, layout.scalar_digits()
+    (ax, ay), (bx, by), (cx, cy) = _scalars(t).prototile
     x0, y0, x1, y1 = window
-    rows = list(zip(*(v.tolist() for v in (tiles.a, tiles.b, tiles.c, tiles.d, tiles.e, tiles.f, tiles.cfg, tiles.rank))))
     while levels and len(rows) <= SHORT_LIST:
-        out = []
+        by_digit = ([], [], [], [], [])  # a stable sort by digit: children of earlier tiles first
         for a, b, c, d, e, f, cfg, r in rows:
+            digit, child = digits[cfg], kids[cfg]
             for k, (m00, m01, m10, m11, o0, o1) in enumerate(maps):
-                na, nb, nc, nd = a * m00 + b * m10, a * m01 + b * m11, c * m00 + d * m10, c * m01 + d * m11
-                ne, nf = a * o0 + b * o1 + e, c * o0 + d * o1 + f
-                xs = (na * ax + nb * ay + ne, na * bx + nb * by + ne, na * cx + nb * cy + ne)
-                ys = (nc * ax + nd * ay + nf, nc * bx + nd * by + nf, nc * cx + nd * cy + nf)
-                if max(xs) >= x0 and min(xs) <= x1 and max(ys) >= y0 and min(ys) <= y1:
-                    digit = digits[cfg][k]
-                    out.append((digit, (na, nb, nc, nd, ne, nf, kids[cfg][k], (digit + r) / 5.0)))
-        out.sort(key=lambda item: item[0])  # stable: children of earlier tiles first among equal digits
-        rows = [row for _, row in out]
+                na, nb = a * m00 + b * m10, a * m01 + b * m11
+                ne = a * o0 + b * o1 + e
+                xa, xb, xc = na * ax + nb * ay + ne, na * bx + nb * by + ne, na * cx + nb * cy + ne
+                if (xa < x0 and xb < x0 and xc < x0) or (xa > x1 and xb > x1 and xc > x1):
+                    continue
+                nc, nd = c * m00 + d * m10, c * m01 + d * m11
+                nf = c * o0 + d * o1 + f
+                ya, yb, yc = nc * ax + nd * ay + nf, nc * bx + nd * by + nf, nc * cx + nd * cy + nf
+                if (ya < y0 and yb < y0 and yc < y0) or (ya > y1 and yb > y1 and yc > y1):
+                    continue
+                g = digit[k]
+                by_digit[g].append((na, nb, nc, nd, ne, nf, child[k], (g + r) / 5.0))
+        rows = [row for bucket in by_digit for row in bucket]
         levels -= 1
-    columns = list(zip(*rows)) if rows else [()] * 8
-    return _Tiles(*(np.array(v, dtype=float) for v in columns[:6]), cfg=np.array(columns[6], dtype=np.int64),
-                  rank=np.array(columns[7], dtype=float)), levels
+    return rows, levels
 
 
 

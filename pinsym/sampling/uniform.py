@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 
 from .common import _check_n, _check_window, _reflect, _smallest
-from .descent import (FRONTIER_CHUNK, MIN_HEIGHT, _Layout, _check_placement, _descend_ranked, _draw_root,
-                      _in_window, _layout)
+from .descent import (FRONTIER_CHUNK, MIN_HEIGHT, _Layout, _Tiles, _check_placement, _descend_arrays,
+                      _descend_ranked, _descend_rows, _draw_root, _draw_root_row, _in_window, _layout)
 from .stream import make_stream
 from .tiling import _as_tiling
 
@@ -30,7 +30,9 @@ def _uniform(layout: _Layout, n: int, window, stream, trace=None, min_height=MIN
     window (only for tiny ``n``). ``trace`` (a dict) receives what ``_trace_uniform`` documents,
     ``root_trace`` what ``_draw_root`` records.
 
-    Two passes, so that the output is written once, straight into an (n, 2) array: first the
+    Below ``2 * 5**EXPAND_LEVELS`` points, one pass (``_one_pass``): the level-E tiles are larger than
+    half the window, and a triangle fills at most half its box, so none is inside the window. From
+    there, two passes, so that the output is written once, straight into an (n, 2) array: first the
     leaves of the *border* tiles (those whose box is not inside the window by ``INTERIOR_MARGIN``),
     where every leaf outside the window and every candidate of the fix-up lies; then all leaves,
     the interior tiles' without a window test (their leaves are inside: the margin is a thousand
@@ -39,15 +41,21 @@ def _uniform(layout: _Layout, n: int, window, stream, trace=None, min_height=MIN
     """
     x0, y0, x1, y1 = window
     area = ((x1 - x0) * (y1 - y0)) / n
-    tiles, height = _draw_root(layout.tiling, stream, area, window, min_height, root_trace)
+    root, height = _draw_root_row(layout.tiling, stream, area, window, min_height, root_trace)
     levels = min(EXPAND_LEVELS, height)
-    if trace is not None:
-        trace.clear()
-        trace.update(root_lin=np.array([[tiles.a[0], tiles.b[0]], [tiles.c[0], tiles.d[0]]]),
-                     root_off=np.array([tiles.e[0], tiles.f[0]]), root_cfg=int(tiles.cfg[0]), height=height)
-        tiles.path = np.zeros((1, 0), dtype=np.int8)
-    tiles = _descend_ranked(layout, tiles, height - levels, window)
     qxt, qyt = _leaf_table(layout, levels)
+    if trace is None:
+        rows, left = _descend_rows(layout, [root], height - levels, window)
+        tiles = _descend_arrays(layout, _Tiles.from_rows(rows), left, window)
+        if n < 2 * 5**levels:
+            return _one_pass(qxt, qyt, tiles, n, window)
+    else:
+        tiles = _Tiles.from_rows([root])
+        trace.clear()
+        trace.update(root_lin=np.array([root[0:2], root[2:4]]), root_off=np.array(root[4:6]), root_cfg=root[6],
+                     height=height)
+        tiles.path = np.zeros((1, 0), dtype=np.int8)
+        tiles = _descend_arrays(layout, tiles, height - levels, window)
     s, m = qxt.shape[0], len(tiles)
     lx, ly, hx, hy = tiles.boxes(layout.tiling)
     g = INTERIOR_MARGIN
@@ -98,6 +106,36 @@ def _uniform(layout: _Layout, n: int, window, stream, trace=None, min_height=MIN
                      cfg=sub_cfg[tiles.cfg[tile], col],
                      reflected=np.zeros(len(keep), dtype=bool) if reflected is None
                      else np.isin(keep, reflected[0] * m + reflected[1]))
+    return out
+
+
+
+def _one_pass(qxt, qyt, tiles, n: int, window):
+    """``_uniform``'s leaves and fix-up when no tile is inside the window: every leaf computed once,
+    the fix-up over all of them (SAMPLER.md section 8, as written there); None when too few leaves
+    lie outside to make up the count."""
+    x0, y0, x1, y1 = window
+    x, y = _leaf_points(qxt, qyt, tiles, 0, qxt.shape[0])
+    keep = (x >= x0) & (x < x1) & (y >= y0) & (y < y1)
+    surplus = int(np.count_nonzero(keep)) - n
+    if surplus < 0:  # reflect in the leaves nearest outside; ties: the earlier in rank order first
+        r, j = np.nonzero(~keep)
+        if len(r) < -surplus:
+            return None
+        px, py = x[r, j], y[r, j]
+        gap = np.maximum(np.maximum(x0 - px, px - x1), np.maximum(y0 - py, py - y1))
+        add = _smallest(gap, -surplus, later_first=False)
+        r, j = r[add], j[add]
+        keep[r, j] = True
+        x[r, j], y[r, j] = _reflect(px[add], x0, x1), _reflect(py[add], y0, y1)
+    px, py = x[keep], y[keep]
+    if surplus > 0:  # drop the leaves nearest the border; ties: the later in rank order first
+        depth = np.minimum(np.minimum(px - x0, x1 - px), np.minimum(py - y0, y1 - py))
+        kept = np.ones(len(px), dtype=bool)
+        kept[_smallest(depth, surplus, later_first=True)] = False
+        px, py = px[kept], py[kept]
+    out = np.empty((n, 2))
+    out[:, 0], out[:, 1] = px, py
     return out
 
 
