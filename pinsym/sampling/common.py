@@ -37,13 +37,16 @@ def uniform_direction(stream) -> tuple[float, float]:
 
 
 
-def _smallest(values, count, later_first):
-    """Positions of the ``count`` smallest ``values``; equal values ordered by position, the later
-    first if ``later_first``: a total order, so every implementation picks the same ones."""
+def _smallest(values, count, later_first, order=None):
+    """Positions of the ``count`` smallest ``values``; equal values ordered by position (or by
+    ``order(positions)``, integer keys, when the array is not laid out in the order that breaks
+    ties), the later first if ``later_first``: a total order, so every implementation picks the
+    same ones."""
     threshold = np.partition(values, count - 1)[count - 1]
     cand = np.flatnonzero(values <= threshold)
-    order = np.lexsort((-cand if later_first else cand, values[cand]))
-    return cand[order[:count]]
+    key = cand if order is None else order(cand)
+    rank = np.lexsort((-key if later_first else key, values[cand]))
+    return cand[rank[:count]]
 
 
 

@@ -99,9 +99,11 @@ _FIXED: dict = {}  # (table digest, fixed placement) -> its offsets
 
 
 def _read_document(path) -> dict:
-    key = file_signature(path)
+    key = file_signature(path)  # one stat a call: the only one when the file is unchanged
     if key is not None and key in _DOCUMENTS:
         return _DOCUMENTS[key]
+    if not os.path.isfile(path):
+        raise ValueError(f"no optimised placement at {path}; run `pinsym placements`")
     doc = parse_json(read_file(path), os.fspath(path))  # a FIFO or a device is refused, never read
     if not isinstance(doc, dict) or doc.get("schema") != SCHEMA:
         raise ValueError(f"{path} is not a {SCHEMA} file")
@@ -126,8 +128,6 @@ def placement_offsets(tiling, name: str, path=None) -> np.ndarray:
             _FIXED[key] = np.array([[float(v) for v in p] for p in exact_offsets(tiling, name)])
         return _FIXED[key].copy()
     path = os.fspath(path or DEFAULT_PLACEMENTS)
-    if not os.path.isfile(path):
-        raise ValueError(f"no optimised placement at {path}; run `pinsym placements`")
     doc = _read_document(path)
     if doc.get("table_digest") != tiling.digest:
         raise ValueError(f"{path} was computed for another table; run `pinsym placements`")

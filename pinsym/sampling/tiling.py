@@ -200,17 +200,19 @@ def load_tiling(path=None) -> Tiling:
         path = os.fspath(DEFAULT_TABLE if path is None else path)
     except TypeError:
         raise TypeError(f"table must be a path to a table file or its directory, got {_shown(path)}") from None
-    if os.path.isdir(path):
-        path = os.path.join(path, "configurations.json")
     from ..tables.canonical import load_cached, sums_state  # a FIFO or a device is refused, never read
-    from ..tables.reading import parse_json
 
     signature = file_signature(path)  # unchanged since it was last checked: not read again
+    if signature is None and os.path.isdir(path):  # a directory has no signature: one stat for a file
+        path = os.path.join(path, "configurations.json")
+        signature = file_signature(path)
     if signature is not None:
         signature = (signature, sums_state(path))  # nor the SHA256SUMS beside it
     if signature is not None and signature in _TILINGS_SEEN:
         return _TILINGS_SEEN[signature]
     def build(data):
+        from ..tables.reading import parse_json
+
         try:
             return tiling_from_table(parse_json(data, "the table"))
         except ValueError as error:  # JSONDecodeError, UnicodeDecodeError, or the table's checks

@@ -48,7 +48,7 @@ def _uniform(layout: _Layout, n: int, window, stream, trace=None, min_height=MIN
         rows, left = _descend_rows(layout, [root], height - levels, window)
         tiles = _descend_arrays(layout, _Tiles.from_rows(rows), left, window)
         if n < 2 * 5**levels:
-            return _one_pass(qxt, qyt, tiles, n, window)
+            return _one_pass(layout, levels, tiles, n, window)
     else:
         tiles = _Tiles.from_rows([root])
         trace.clear()
@@ -110,30 +110,50 @@ def _uniform(layout: _Layout, n: int, window, stream, trace=None, min_height=MIN
 
 
 
-def _one_pass(qxt, qyt, tiles, n: int, window):
+def _one_pass(layout, levels, tiles, n: int, window):
     """``_uniform``'s leaves and fix-up when no tile is inside the window: every leaf computed once,
     the fix-up over all of them (SAMPLER.md section 8, as written there); None when too few leaves
-    lie outside to make up the count."""
+    lie outside to make up the count. The leaves are computed tile by tile (contiguous rows of the
+    subtree table, the fewest numpy calls); leaf order is ``kappa`` first, then tile, so positions
+    are turned into leaf order only where an order is needed: among the points kept and the
+    candidates tied for reflection."""
     x0, y0, x1, y1 = window
-    x, y = _leaf_points(qxt, qyt, tiles, 0, qxt.shape[0])
-    keep = (x >= x0) & (x < x1) & (y >= y0) & (y < y1)
-    surplus = int(np.count_nonzero(keep)) - n
-    if surplus < 0:  # reflect in the leaves nearest outside; ties: the earlier in rank order first
-        r, j = np.nonzero(~keep)
-        if len(r) < -surplus:
+    qx, qy = _leaf_rows(layout, levels)
+    s, m = qx.shape[1], len(tiles)
+    gx, gy = qx[tiles.cfg], qy[tiles.cfg]
+    x = tiles.a[:, None] * gx
+    x += tiles.b[:, None] * gy
+    x += tiles.e[:, None]
+    y = tiles.c[:, None] * gx
+    y += tiles.d[:, None] * gy
+    y += tiles.f[:, None]
+    x, y = x.ravel(), y.ravel()  # position i * s + kappa
+
+    def leaf_order(position):
+        return (position % s) * m + position // s
+
+    keep = x >= x0
+    keep &= x < x1
+    keep &= y >= y0
+    keep &= y < y1
+    inside = int(np.count_nonzero(keep))
+    surplus = inside - n
+    if surplus < 0:  # reflect in the leaves nearest outside; ties: the earlier in leaf order first
+        if len(x) - inside < -surplus:
             return None
-        px, py = x[r, j], y[r, j]
-        gap = np.maximum(np.maximum(x0 - px, px - x1), np.maximum(y0 - py, py - y1))
-        add = _smallest(gap, -surplus, later_first=False)
-        r, j = r[add], j[add]
-        keep[r, j] = True
-        x[r, j], y[r, j] = _reflect(px[add], x0, x1), _reflect(py[add], y0, y1)
-    px, py = x[keep], y[keep]
-    if surplus > 0:  # drop the leaves nearest the border; ties: the later in rank order first
+        gap = np.maximum(np.maximum(x0 - x, x - x1), np.maximum(y0 - y, y - y1))
+        gap[keep] = np.inf
+        add = _smallest(gap, -surplus, later_first=False, order=leaf_order)
+        keep[add] = True
+        x[add], y[add] = _reflect(x[add], x0, x1), _reflect(y[add], y0, y1)
+    kept = np.flatnonzero(keep)
+    kept = kept[np.argsort(leaf_order(kept))]
+    px, py = x[kept], y[kept]
+    if surplus > 0:  # drop the leaves nearest the border; ties: the later in leaf order first
         depth = np.minimum(np.minimum(px - x0, x1 - px), np.minimum(py - y0, y1 - py))
-        kept = np.ones(len(px), dtype=bool)
-        kept[_smallest(depth, surplus, later_first=True)] = False
-        px, py = px[kept], py[kept]
+        stay = np.ones(len(px), dtype=bool)
+        stay[_smallest(depth, surplus, later_first=True)] = False
+        px, py = px[stay], py[stay]
     out = np.empty((n, 2))
     out[:, 0], out[:, 1] = px, py
     return out
@@ -165,6 +185,18 @@ def _leaf_table(layout, levels):
         cols = np.flatnonzero(depth == levels)
         tab = layout.tables[("leaves", levels)] = (np.ascontiguousarray(qx[:, cols].T),
                                                    np.ascontiguousarray(qy[:, cols].T))
+    return tab
+
+
+
+def _leaf_rows(layout, levels):
+    """The depth-``levels`` block of ``descendants(levels)``, a configuration's leaves contiguous."""
+    tab = layout.tables.get(("leaf rows", levels))
+    if tab is None:
+        qx, qy, _, depth = layout.descendants(levels)
+        cols = np.flatnonzero(depth == levels)
+        tab = layout.tables[("leaf rows", levels)] = (np.ascontiguousarray(qx[:, cols]),
+                                                      np.ascontiguousarray(qy[:, cols]))
     return tab
 
 
