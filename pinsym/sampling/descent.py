@@ -427,28 +427,34 @@ def _descend_rows(layout, rows, levels, window):
     ``(a, b, c, d, e, f, cfg, rank)`` of Python floats (SAMPLER.md section 6, every operation in its
     order; "the box meets the window" as "not all three corners beyond one side", the same test
     without forming the box); returns the rows reached, in rank order, and the levels left."""
-    t = layout.tiling
-    maps, kids, digits = _scalars(t).maps, _scalars(t).children, layout.scalar_digits()
-    (ax, ay), (bx, by), (cx, cy) = _scalars(t).prototile
+    scalars = _scalars(layout.tiling)
+    maps, kids, digits = list(enumerate(scalars.maps)), scalars.children, layout.scalar_digits()
+    (ax, ay), (bx, by), (cx, cy) = scalars.prototile
     x0, y0, x1, y1 = window
     while levels and len(rows) <= SHORT_LIST:
-        by_digit = ([], [], [], [], [])  # a stable sort by digit: children of earlier tiles first
+        d0, d1, d2, d3, d4 = by_digit = ([], [], [], [], [])  # a stable sort by digit
         for a, b, c, d, e, f, cfg, r in rows:
             digit, child = digits[cfg], kids[cfg]
-            for k, (m00, m01, m10, m11, o0, o1) in enumerate(maps):
-                na, nb = a * m00 + b * m10, a * m01 + b * m11
+            for k, (m00, m01, m10, m11, o0, o1) in maps:
+                na = a * m00 + b * m10
+                nb = a * m01 + b * m11
                 ne = a * o0 + b * o1 + e
-                xa, xb, xc = na * ax + nb * ay + ne, na * bx + nb * by + ne, na * cx + nb * cy + ne
-                if (xa < x0 and xb < x0 and xc < x0) or (xa > x1 and xb > x1 and xc > x1):
+                xa = na * ax + nb * ay + ne
+                xb = na * bx + nb * by + ne
+                xc = na * cx + nb * cy + ne
+                if xa < x0 and xb < x0 and xc < x0 or xa > x1 and xb > x1 and xc > x1:
                     continue
-                nc, nd = c * m00 + d * m10, c * m01 + d * m11
+                nc = c * m00 + d * m10
+                nd = c * m01 + d * m11
                 nf = c * o0 + d * o1 + f
-                ya, yb, yc = nc * ax + nd * ay + nf, nc * bx + nd * by + nf, nc * cx + nd * cy + nf
-                if (ya < y0 and yb < y0 and yc < y0) or (ya > y1 and yb > y1 and yc > y1):
+                ya = nc * ax + nd * ay + nf
+                yb = nc * bx + nd * by + nf
+                yc = nc * cx + nd * cy + nf
+                if ya < y0 and yb < y0 and yc < y0 or ya > y1 and yb > y1 and yc > y1:
                     continue
                 g = digit[k]
                 by_digit[g].append((na, nb, nc, nd, ne, nf, child[k], (g + r) / 5.0))
-        rows = [row for bucket in by_digit for row in bucket]
+        rows = d0 + d1 + d2 + d3 + d4
         levels -= 1
     return rows, levels
 
