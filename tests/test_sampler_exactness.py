@@ -155,3 +155,35 @@ def test_the_short_descent_computes_the_doubles_the_array_descent_does(seed, n):
         arrays = arrays.take(keep[np.argsort(digit[keep], kind="stable")])
     for name in ("a", "b", "c", "d", "e", "f", "cfg", "rank"):
         assert np.array_equal(getattr(short, name), getattr(arrays, name)), name
+
+
+@st.composite
+def windows(draw):
+    """None (the unit square) or a window at least 0.05 on a side somewhere inside it."""
+    if draw(st.booleans()):
+        return None
+    x0, y0 = draw(st.floats(0, 0.9)), draw(st.floats(0, 0.9))
+    return (x0, y0, x0 + draw(st.floats(0.05, 1 - x0)), y0 + draw(st.floats(0.05, 1 - y0)))
+
+
+@settings(max_examples=80, deadline=None)
+@given(seed=st.integers(0, 2**64 - 1), n=st.one_of(st.integers(1, 1300), st.sampled_from([1, 2, 64, 1249, 1250])),
+       placement=st.sampled_from(sampler.PLACEMENTS), window=windows())
+def test_a_small_sample_is_the_points_the_array_path_gives(seed, n, placement, window):
+    """The small-sample path (the root and descent on Python floats, then below 1,250 points one
+    pass over every leaf) against the traced path (arrays from the root, the two-pass fix-up of
+    large samples): the same doubles in the same order."""
+    fast = sampler.sample(n, seed=seed, placement=placement, window=window)
+    arrays, _ = uniform._trace_uniform(n, seed=seed, placement=placement, window=window)
+    assert fast.shape == arrays.shape and np.array_equal(fast, arrays)
+
+
+@pytest.mark.parametrize("n", [5, 64])
+def test_ties_are_broken_alike_on_both_paths(n):
+    """With the vertex placement, tiles sharing a corner put their points on one spot, so depths and
+    gaps tie: both paths break the ties as SAMPLER.md section 8 says (the later dropped first, the
+    earlier reflected first)."""
+    for seed in range(200):  # a tie among the reflected points' candidates is rare: seed 150 at n = 64
+        fast = sampler.sample(n, seed=seed, placement="vertex")
+        arrays, _ = uniform._trace_uniform(n, seed=seed, placement="vertex")
+        assert np.array_equal(fast, arrays), seed
