@@ -1,24 +1,28 @@
 """Sampler speed and memory, measured side by side in one run: pinsym uniform and adaptive (512 x 512
 image) against numpy's uniform generator, scipy's scrambled Sobol, and the floor: a minimal numpy
-kernel for the same per-tile affine map, 10**6 points, best of 5; and the time per call for 64
-points (``--small``) against a fresh scrambled Sobol (200 calls, each its own seed and scrambling).
+kernel for the same per-tile affine map, 10**6 points, best of 5; and the time per call for small
+samples (``--small``, default 16, 64, 256 and 1024 points: every placement, and in a window) against
+a fresh scrambled Sobol at the same size (200 calls, each its own seed and scrambling; the two timed
+in turn, best of ``--repeats``).
 
     python benchmarks/bench_sampler.py [--n 1000000] [--repeats 5] [--baseline REV] [--placements all]
+                                       [--small 16,64,256,1024] [--small-only]
 
 The floor kernel is what any implementation of the uniform sampler must do at least: for every
 leaf, gather its subtree point ``q`` and its tile's affine map and write ``(a qx + b qy + e,
 c qx + d qy + f)`` into an (n, 2) array (no window test, no ordering, no border fix-up). Peak memory
 is ``tracemalloc``'s peak (numpy reports its buffers to it) over one warm call, per point returned.
 
-``--baseline REV`` also times the sampler module as it was at git revision REV (loaded beside the
-current one, sharing the rest of the package), interleaved with the current code in the same run,
-and says whether both return the same points for the same seed (they do not across the change to
-the SplitMix64 stream of tables/SAMPLER.md: the realisations differ, the work is the same).
+``--baseline REV`` also times the sampler as it was at git revision REV: that revision's ``pinsym``
+package and ``tables`` (``git archive``), imported beside the current one as ``pinsym_baseline``
+(a module there that imports another by its absolute name ``pinsym.x`` gets today's), timed in turn
+with the current code in the same run; it says whether both return the same points for the same
+seed (they do not across the change to the SplitMix64 stream of tables/SAMPLER.md: the
+realisations differ, the work is the same).
 """
 
 import argparse
-import importlib.util
-import json
+import importlib
 import os
 import subprocess
 import sys
@@ -91,37 +95,73 @@ def floor_kernel(n: int, placement: str):
 
 
 def load_baseline(rev: str):
-    """The sampler module at ``rev`` (``pinsym/sampling/sampler.py``, or ``pinsym/sampler.py`` before
-    the package layout), loaded as a sibling of its package so its relative imports resolve."""
-    for path, package in (("pinsym/sampling/sampler.py", "pinsym.sampling"), ("pinsym/sampler.py", "pinsym")):
-        shown = subprocess.run(["git", "-C", ROOT, "show", f"{rev}:{path}"], capture_output=True, text=True)
-        if shown.returncode == 0:
-            break
-    else:
-        raise SystemExit(f"no sampler module at revision {rev}")
-    fd, tmp = tempfile.mkstemp(suffix=".py", prefix="baseline_sampler_")
-    with os.fdopen(fd, "w") as fh:
-        fh.write(shown.stdout)
-    spec = importlib.util.spec_from_file_location(f"{package}._baseline_sampler", tmp)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    os.remove(tmp)
-    module.DEFAULT_TABLE = tiling.DEFAULT_TABLE  # it may have been derived from the temporary file's path
-    try:
-        module.load_tiling()
-    except ValueError:  # a table format it predates: give it the table of its own revision
-        directory = tempfile.mkdtemp(prefix="baseline_tables_")
-        for name in ("configurations.json", "SHA256SUMS"):
-            data = subprocess.run(["git", "-C", ROOT, "show", f"{rev}:tables/{name}"], check=True,
-                                  capture_output=True).stdout
-            with open(os.path.join(directory, name), "wb") as fh:
-                fh.write(data)
-        os.remove(os.path.join(directory, "SHA256SUMS"))
-        module.DEFAULT_TABLE = os.path.join(directory, "configurations.json")
-        module._read_table = lambda path: json.loads(open(path, encoding="utf-8").read())  # today's loader wants today's format
-        print(f"baseline {rev} reads its own revision's table ({module.DEFAULT_TABLE})")
-    return module
+    """The sampler module of revision ``rev`` (``sampling/sampler.py``, or ``sampler.py`` before the
+    package layout), from that revision's package and tables extracted into a temporary directory
+    and imported as ``pinsym_baseline`` (only that name is put on the path)."""
+    directory = tempfile.mkdtemp(prefix="baseline_pinsym_")
+    source = os.path.join(directory, "src")
+    os.mkdir(source)
+    archive = subprocess.run(["git", "-C", ROOT, "archive", "--format=tar", rev, "pinsym", "tables"],
+                             capture_output=True)
+    if archive.returncode != 0:
+        raise SystemExit(f"no pinsym package at revision {rev}: {archive.stderr.decode().strip()}")
+    subprocess.run(["tar", "-x", "-C", source], input=archive.stdout, check=True)
+    os.symlink(os.path.join(source, "pinsym"), os.path.join(directory, "pinsym_baseline"))
+    sys.path.insert(0, directory)
+    for name in ("pinsym_baseline.sampling.sampler", "pinsym_baseline.sampler"):
+        try:
+            return importlib.import_module(name)
+        except ModuleNotFoundError:
+            continue
+    raise SystemExit(f"no sampler module at revision {rev}")
+
+
+def per_call(fns: dict, calls: int, repeats: int) -> dict:
+    """Seconds per call of each ``fns[label](seed)``, ``calls`` seeds in a row, the functions taken
+    in turn ``repeats`` times (so a drift in the machine's speed reaches all of them), best of all."""
+    best = {label: float("inf") for label in fns}
+    for fn in fns.values():
+        fn(0)
+    for _ in range(repeats):
+        for label, fn in fns.items():
+            t = time.perf_counter()
+            for i in range(calls):
+                fn(i)
+            best[label] = min(best[label], (time.perf_counter() - t) / calls)
+    return best
+
+
+SMALL_WINDOW = (0.2, 0.3, 0.7, 0.9)
+
+
+def small_calls(versions, sizes, repeats, calls=200):
+    """The per-call table: for each size, a fresh scrambled Sobol (in the unit square, and scaled
+    onto ``SMALL_WINDOW``) against pinsym's default placement, every named one, and the window."""
+    x0, y0, x1, y1 = SMALL_WINDOW
+    lo, span = np.array([x0, y0]), np.array([x1 - x0, y1 - y0])
+    print(f"\nper call, {calls} calls (seeds 0..{calls - 1}), best of {repeats}, ms; in parentheses / Sobol's")
+    for n in sizes:
+        fns = {"Sobol": lambda i, n=n: qmc.Sobol(2, seed=i).random(n),
+               "Sobol window": lambda i, n=n: lo + span * qmc.Sobol(2, seed=i).random(n)}
+        for label, mod in versions:
+            fns[f"{label} auto"] = lambda i, n=n, mod=mod: mod.sample(n, seed=i)
+            for placement in mod.PLACEMENTS:
+                fns[f"{label} {placement}"] = lambda i, n=n, mod=mod, p=placement: mod.sample(n, seed=i, placement=p)
+            fns[f"{label} window"] = lambda i, n=n, mod=mod: mod.sample(n, seed=i, window=SMALL_WINDOW)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # n is not a power of 2
+            t = per_call(fns, calls, repeats)
+        print(f"  n = {n}: Sobol {t['Sobol'] * 1e3:.3f}, Sobol scaled onto the window {t['Sobol window'] * 1e3:.3f}")
+        for label, _ in versions:
+            cells = [f"{key[len(label) + 1:]} {t[key] * 1e3:.3f} ({t[key] / t['Sobol window' if key.endswith('window') else 'Sobol']:.2f}x)"
+                     for key in t if key.startswith(label + " ")]
+            print(f"    pinsym {label}: " + ", ".join(cells), flush=True)
+        if len(versions) == 2:
+            (_, before), (_, after) = versions
+            cases = [{}, {"window": SMALL_WINDOW}] + [{"placement": p} for p in after.PLACEMENTS]
+            same = all(np.array_equal(before.sample(n, seed=i, **case), after.sample(n, seed=i, **case))
+                       for case in cases for i in range(calls))
+            print(f"    same points as the baseline (every case, every seed): {same}")
 
 
 def main():
@@ -130,29 +170,25 @@ def main():
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--baseline", metavar="REV", help="also time the sampler module at this git revision")
     ap.add_argument("--placements", default="all", help="all, or one placement")
-    ap.add_argument("--small", type=int, default=64, help="points per call for the per-call timing")
+    ap.add_argument("--small", default="16,64,256,1024", help="sizes for the per-call timing, comma-separated")
+    ap.add_argument("--small-only", action="store_true", help="only the per-call timing")
     args = ap.parse_args()
     n, reps = args.n, args.repeats
     placements = current.PLACEMENTS if args.placements == "all" else (args.placements,)
-    image = bench_image()
     print(f"machine: {machine()}; n = {n}, best of {reps}")
+    versions = [("current", current)]
+    if args.baseline:
+        versions.insert(0, (f"baseline {args.baseline}", load_baseline(args.baseline)))
+    small_calls(versions, [int(v) for v in args.small.split(",")], reps)
+    if args.small_only:
+        return
+    image = bench_image()
     t_np, _ = best(lambda: np.random.default_rng(1).random((n, 2)), reps)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # n is not a power of 2
         t_sobol, _ = best(lambda: qmc.Sobol(2, seed=1).random(n), reps)
     print(f"{'numpy uniform':>28}: {n / t_np / 1e6:8.1f} M points/s ({t_np / n * 1e9:.1f} ns/point)")
     print(f"{'scipy Sobol (scrambled)':>28}: {n / t_sobol / 1e6:8.1f} M points/s ({t_sobol / n * 1e9:.1f} ns/point)")
-    versions = [("current", current)]
-    if args.baseline:
-        versions.insert(0, (f"baseline {args.baseline}", load_baseline(args.baseline)))
-    small, calls = args.small, 200
-    t_small_sobol, _ = best(lambda: [qmc.Sobol(2, seed=i).random(small) for i in range(calls)], reps)
-    print(f"{'per call, ' + str(small) + ' points':>28}: scipy Sobol (a fresh scrambling each call)"
-          f" {t_small_sobol / calls * 1e3:.3f} ms", flush=True)
-    for label, mod in versions:
-        t_small, _ = best(lambda: [mod.sample(small, seed=i) for i in range(calls)], reps)
-        print(f"{'':>28}  pinsym {label} {t_small / calls * 1e3:.3f} ms ({t_small / t_small_sobol:.2f}x Sobol)",
-              flush=True)
     rows = []
     for placement in placements:
         kernel = floor_kernel(n, placement)

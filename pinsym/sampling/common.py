@@ -37,11 +37,19 @@ def uniform_direction(stream) -> tuple[float, float]:
 
 
 
+SORT_BELOW = 512  # values up to which a stable sort costs less than a partition and a lexsort
+
+
+
 def _smallest(values, count, later_first, order=None):
     """Positions of the ``count`` smallest ``values``; equal values ordered by position (or by
     ``order(positions)``, integer keys, when the array is not laid out in the order that breaks
     ties), the later first if ``later_first``: a total order, so every implementation picks the
-    same ones."""
+    same ones. A short array is sorted stably (reversed, for ``later_first``), a long one partitioned
+    first; the positions are the same."""
+    if order is None and len(values) <= SORT_BELOW:
+        rank = np.argsort(values[::-1] if later_first else values, kind="stable")[:count]
+        return len(values) - 1 - rank if later_first else rank
     threshold = np.partition(values, count - 1)[count - 1]
     cand = np.flatnonzero(values <= threshold)
     key = cand if order is None else order(cand)
@@ -77,18 +85,18 @@ BORDER_TILES_PER_SIDE = 4.0
 
 
 
-def check_border(n: int, window) -> None:
+def check_border(n: int, window, budget=None) -> None:
     """Refuse (ValueError, one line) a window so thin for ``n`` points that the tiles its border cuts
     would not fit: a realisation visits every leaf meeting the window's box, about ``n`` plus
     ``BORDER_TILES_PER_SIDE`` for each leaf side of the perimeter, and a window 1e-16 wide has
-    billions of them at 100 points."""
+    billions of them at 100 points. ``budget``: ``memory_budget()``, when the caller has it."""
     x0, y0, x1, y1 = window
     side = math.sqrt(((x1 - x0) * (y1 - y0)) / n)
     if side == 0:  # the area per point underflows in doubles: no leaf could be formed (SAMPLER.md section 2)
         raise ValueError(f"a {x1 - x0:.3g} x {y1 - y0:.3g} window at {n:,} points has an area per point below the"
                          f" smallest double: too small to sample (widen it)")
     visited = n + BORDER_TILES_PER_SIDE * 2 * ((x1 - x0) + (y1 - y0)) / side
-    if visited > 2 * MAX_POINTS or visited * BYTES_PER_POINT > memory_budget():
+    if visited > 2 * MAX_POINTS or visited * BYTES_PER_POINT > (memory_budget() if budget is None else budget):
         raise ValueError(f"a {x1 - x0:.3g} x {y1 - y0:.3g} window at {n:,} points would cut about {visited:.2g}"
                          f" tiles at its border: too thin for this many points (widen it or ask for more points)")
 

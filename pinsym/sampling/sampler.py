@@ -108,10 +108,11 @@ def sample(n, *, density=None, window=None, placement="auto", seed=None, table=N
     stream = _check_seed(seed)
     _check_flag(invert, "invert")
     _check_flag(weights, "weights")
-    if n * BYTES_PER_POINT > memory_budget():
+    budget = memory_budget()  # two system calls: asked once
+    if n * BYTES_PER_POINT > budget:
         raise ValueError(f"{n:,} points need about {n * BYTES_PER_POINT / 2**30:,.1f} GiB while sampling,"
-                         f" more than the {memory_budget() / 2**30:,.1f} GiB of memory here")
-    check_border(n, window or UNIT_WINDOW)
+                         f" more than the {budget / 2**30:,.1f} GiB of memory here")
+    check_border(n, window or UNIT_WINDOW, budget)
     dens = _density.as_density(density, window=window, invert_values=invert)
     tiling = _as_tiling(table)
     layout = _layout(tiling, placement)

@@ -114,9 +114,9 @@ def _one_pass(layout, levels, tiles, n: int, window):
     """``_uniform``'s leaves and fix-up when no tile is inside the window: every leaf computed once,
     the fix-up over all of them (SAMPLER.md section 8, as written there); None when too few leaves
     lie outside to make up the count. The leaves are computed tile by tile (contiguous rows of the
-    subtree table, the fewest numpy calls); leaf order is ``kappa`` first, then tile, so positions
-    are turned into leaf order only where an order is needed: among the points kept and the
-    candidates tied for reflection."""
+    subtree table: the fewest numpy calls, each over long rows), as ``(tile, kappa)`` arrays; leaf
+    order is their transpose (``kappa`` first), taken where an order matters: the points kept, and
+    the reflection's candidates tied at its threshold."""
     x0, y0, x1, y1 = window
     qx, qy = _leaf_rows(layout, levels)
     s, m = qx.shape[1], len(tiles)
@@ -127,11 +127,6 @@ def _one_pass(layout, levels, tiles, n: int, window):
     y = tiles.c[:, None] * gx
     y += tiles.d[:, None] * gy
     y += tiles.f[:, None]
-    x, y = x.ravel(), y.ravel()  # position i * s + kappa
-
-    def leaf_order(position):
-        return (position % s) * m + position // s
-
     keep = x >= x0
     keep &= x < x1
     keep &= y >= y0
@@ -139,16 +134,21 @@ def _one_pass(layout, levels, tiles, n: int, window):
     inside = int(np.count_nonzero(keep))
     surplus = inside - n
     if surplus < 0:  # reflect in the leaves nearest outside; ties: the earlier in leaf order first
-        if len(x) - inside < -surplus:
+        if x.size - inside < -surplus:
             return None
-        gap = np.maximum(np.maximum(x0 - x, x - x1), np.maximum(y0 - y, y - y1))
-        gap[keep] = np.inf
-        add = _smallest(gap, -surplus, later_first=False, order=leaf_order)
-        keep[add] = True
-        x[add], y[add] = _reflect(x[add], x0, x1), _reflect(y[add], y0, y1)
-    kept = np.flatnonzero(keep)
-    kept = kept[np.argsort(leaf_order(kept))]
-    px, py = x[kept], y[kept]
+        gap = np.maximum(np.maximum(x0 - x, x - x1), np.maximum(y0 - y, y - y1)).ravel()
+        gap[keep.ravel()] = np.inf
+
+        def leaf_order(position):
+            tile, kappa = np.divmod(position, s)
+            return kappa * m + tile
+
+        tile, kappa = np.divmod(_smallest(gap, -surplus, later_first=False, order=leaf_order), s)
+        keep[tile, kappa] = True
+        x[tile, kappa], y[tile, kappa] = _reflect(np.stack((x[tile, kappa], y[tile, kappa])),
+                                                  np.array([[x0], [y0]]), np.array([[x1], [y1]]))
+    kappa, tile = np.nonzero(keep.T)  # in leaf order
+    px, py = x[tile, kappa], y[tile, kappa]
     if surplus > 0:  # drop the leaves nearest the border; ties: the later in leaf order first
         depth = np.minimum(np.minimum(px - x0, x1 - px), np.minimum(py - y0, y1 - py))
         stay = np.ones(len(px), dtype=bool)
