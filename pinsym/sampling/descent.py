@@ -235,9 +235,10 @@ def _contains(prototile, lin, off, window) -> bool:
     sign = 1.0 if area2 > 0 else -1.0
     margin = 1e-9 * abs(area2)
     x0, y0, x1, y1 = window
+    edges = ((ax, ay, bx - ax, by - ay), (bx, by, cx - bx, cy - by), (cx, cy, ax - cx, ay - cy))
     for wx, wy in ((x0, y0), (x1, y0), (x1, y1), (x0, y1)):
-        for (px, py), (qx, qy) in ((V[0], V[1]), (V[1], V[2]), (V[2], V[0])):
-            if not sign * _cross(qx - px, qy - py, wx - px, wy - py) > margin:
+        for px, py, ux, uy in edges:  # _cross(u, w - p), written out: this runs a dozen times a call
+            if not sign * (ux * (wy - py) - uy * (wx - px)) > margin:
                 return False
     return True
 

@@ -46,9 +46,11 @@ def _uniform(layout: _Layout, n: int, window, stream, trace=None, min_height=MIN
     qxt, qyt = _leaf_table(layout, levels)
     if trace is None:
         rows, left = _descend_rows(layout, [root], height - levels, window)
-        tiles = _descend_arrays(layout, _Tiles.from_rows(rows), left, window)
         if n < 2 * 5**levels:
-            return _one_pass(layout, levels, tiles, n, window)
+            if left:
+                rows = _descend_arrays(layout, _Tiles.from_rows(rows), left, window).rows()
+            return _one_pass(layout, levels, np.array(rows), n, window)
+        tiles = _descend_arrays(layout, _Tiles.from_rows(rows), left, window)
     else:
         tiles = _Tiles.from_rows([root])
         trace.clear()
@@ -110,23 +112,26 @@ def _uniform(layout: _Layout, n: int, window, stream, trace=None, min_height=MIN
 
 
 
-def _one_pass(layout, levels, tiles, n: int, window):
+def _one_pass(layout, levels, tiles: np.ndarray, n: int, window):
     """``_uniform``'s leaves and fix-up when no tile is inside the window: every leaf computed once,
     the fix-up over all of them (SAMPLER.md section 8, as written there); None when too few leaves
     lie outside to make up the count. The leaves are computed tile by tile (contiguous rows of the
     subtree table: the fewest numpy calls, each over long rows), as ``(tile, kappa)`` arrays; leaf
     order is their transpose (``kappa`` first), taken where an order matters: the points kept, and
-    the reflection's candidates tied at its threshold."""
+    the reflection's candidates tied at its threshold. ``tiles`` (m, 8): the level-E tiles' rows
+    ``(a, b, c, d, e, f, cfg, rank)``."""
     x0, y0, x1, y1 = window
     qx, qy = _leaf_rows(layout, levels)
-    s, m = qx.shape[1], len(tiles)
-    gx, gy = qx[tiles.cfg], qy[tiles.cfg]
-    x = tiles.a[:, None] * gx
-    x += tiles.b[:, None] * gy
-    x += tiles.e[:, None]
-    y = tiles.c[:, None] * gx
-    y += tiles.d[:, None] * gy
-    y += tiles.f[:, None]
+    cfg = tiles[:, 6].astype(np.intp)
+    s, m = qx.shape[1], len(cfg)
+    gx, gy = qx[cfg], qy[cfg]
+    a, b, c, d, e, f = tiles[:, :6, None].transpose(1, 0, 2)
+    x = a * gx
+    x += b * gy
+    x += e
+    y = c * gx
+    y += d * gy
+    y += f
     keep = x >= x0
     keep &= x < x1
     keep &= y >= y0
