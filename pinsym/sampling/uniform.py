@@ -43,7 +43,6 @@ def _uniform(layout: _Layout, n: int, window, stream, trace=None, min_height=MIN
     area = ((x1 - x0) * (y1 - y0)) / n
     root, height = _draw_root_row(layout.tiling, stream, area, window, min_height, root_trace)
     levels = min(EXPAND_LEVELS, height)
-    qxt, qyt = _leaf_table(layout, levels)
     if trace is None:
         rows, left = _descend_rows(layout, [root], height - levels, window)
         if n < 2 * 5**levels:
@@ -58,6 +57,7 @@ def _uniform(layout: _Layout, n: int, window, stream, trace=None, min_height=MIN
                      height=height)
         tiles.path = np.zeros((1, 0), dtype=np.int8)
         tiles = _descend_arrays(layout, tiles, height - levels, window)
+    qxt, qyt = _leaf_table(layout, levels)
     s, m = qxt.shape[0], len(tiles)
     lx, ly, hx, hy = tiles.boxes(layout.tiling)
     g = INTERIOR_MARGIN
