@@ -22,8 +22,10 @@ realisations differ, the work is the same).
 """
 
 import argparse
+import atexit
 import importlib
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -99,6 +101,7 @@ def load_baseline(rev: str):
     package layout), from that revision's package and tables extracted into a temporary directory
     and imported as ``pinsym_baseline`` (only that name is put on the path)."""
     directory = tempfile.mkdtemp(prefix="baseline_pinsym_")
+    atexit.register(shutil.rmtree, directory, True)
     source = os.path.join(directory, "src")
     os.mkdir(source)
     archive = subprocess.run(["git", "-C", ROOT, "archive", "--format=tar", rev, "pinsym", "tables"],
