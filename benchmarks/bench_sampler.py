@@ -109,6 +109,7 @@ def load_baseline(rev: str):
     if archive.returncode != 0:
         raise SystemExit(f"no pinsym package at revision {rev}: {archive.stderr.decode().strip()}")
     subprocess.run(["tar", "-x", "-C", source], input=archive.stdout, check=True)
+    time.sleep(2.5)  # files changed in the last 2 s (offsets.SETTLED_SECONDS) would be read on every call
     os.symlink(os.path.join(source, "pinsym"), os.path.join(directory, "pinsym_baseline"))
     sys.path.insert(0, directory)
     for name in ("pinsym_baseline.sampling.sampler", "pinsym_baseline.sampler"):
