@@ -199,16 +199,17 @@ def load_tiling(path=None) -> Tiling:
         raise TypeError(f"table must be a path to a table file or its directory, got {_shown(path)}") from None
     from ..tables.directory import load_cached, sums_state, table_file  # a FIFO or a device is refused, never read
 
-    if os.path.isdir(path):  # a table's directory, or one holding the pinwheel's (as tables/ does)
-        path = str(table_file(path))
-    from ..tables.reading import parse_json
-
     signature = file_signature(path)  # unchanged since it was last checked: not read again
+    if signature is None and os.path.isdir(path):  # a directory has no signature: one stat for a file
+        path = str(table_file(path))  # its own table, or the pinwheel's in it (as tables/ holds it)
+        signature = file_signature(path)
     if signature is not None:
         signature = (signature, sums_state(path))  # nor the SHA256SUMS beside it
     if signature is not None and signature in _TILINGS_SEEN:
         return _TILINGS_SEEN[signature]
     def build(data):
+        from ..tables.reading import parse_json
+
         try:
             return tiling_from_table(parse_json(data, "the table"))
         except ValueError as error:  # JSONDecodeError, UnicodeDecodeError, or the table's checks

@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 
 from .common import _check_n, _check_window, _reflect, _smallest
-from .descent import (FRONTIER_CHUNK, MIN_HEIGHT, _Layout, _check_placement, _descend_ranked, _draw_root,
-                      _in_window, _layout)
+from .descent import (FRONTIER_CHUNK, MIN_HEIGHT, _Layout, _Tiles, _check_placement, _descend_arrays,
+                      _descend_ranked, _descend_rows, _draw_root, _draw_root_row, _in_window, _layout)
 from .stream import make_stream
 from .tiling import _as_tiling
 
@@ -30,7 +30,9 @@ def _uniform(layout: _Layout, n: int, window, stream, trace=None, min_height=MIN
     window (only for tiny ``n``). ``trace`` (a dict) receives what ``_trace_uniform`` documents,
     ``root_trace`` what ``_draw_root`` records.
 
-    Two passes, so that the output is written once, straight into an (n, 2) array: first the
+    Below ``2 * 5**EXPAND_LEVELS`` points, one pass (``_one_pass``): the level-E tiles are larger than
+    half the window, and a triangle fills at most half its box, so none is inside the window. From
+    there, two passes, so that the output is written once, straight into an (n, 2) array: first the
     leaves of the *border* tiles (those whose box is not inside the window by ``INTERIOR_MARGIN``),
     where every leaf outside the window and every candidate of the fix-up lies; then all leaves,
     the interior tiles' without a window test (their leaves are inside: the margin is a thousand
@@ -39,14 +41,22 @@ def _uniform(layout: _Layout, n: int, window, stream, trace=None, min_height=MIN
     """
     x0, y0, x1, y1 = window
     area = ((x1 - x0) * (y1 - y0)) / n
-    tiles, height = _draw_root(layout.tiling, stream, area, window, min_height, root_trace)
+    root, height = _draw_root_row(layout.tiling, stream, area, window, min_height, root_trace)
     levels = min(EXPAND_LEVELS, height)
-    if trace is not None:
+    if trace is None:
+        rows, left = _descend_rows(layout, [root], height - levels, window)
+        if n < 2 * 5**levels:
+            if left:
+                rows = _descend_arrays(layout, _Tiles.from_rows(rows), left, window).rows()
+            return _one_pass(layout, levels, np.array(rows), n, window)
+        tiles = _descend_arrays(layout, _Tiles.from_rows(rows), left, window)
+    else:
+        tiles = _Tiles.from_rows([root])
         trace.clear()
-        trace.update(root_lin=np.array([[tiles.a[0], tiles.b[0]], [tiles.c[0], tiles.d[0]]]),
-                     root_off=np.array([tiles.e[0], tiles.f[0]]), root_cfg=int(tiles.cfg[0]), height=height)
+        trace.update(root_lin=np.array([root[0:2], root[2:4]]), root_off=np.array(root[4:6]), root_cfg=root[6],
+                     height=height)
         tiles.path = np.zeros((1, 0), dtype=np.int8)
-    tiles = _descend_ranked(layout, tiles, height - levels, window)
+        tiles = _descend_arrays(layout, tiles, height - levels, window)
     qxt, qyt = _leaf_table(layout, levels)
     s, m = qxt.shape[0], len(tiles)
     lx, ly, hx, hy = tiles.boxes(layout.tiling)
@@ -102,6 +112,59 @@ def _uniform(layout: _Layout, n: int, window, stream, trace=None, min_height=MIN
 
 
 
+def _one_pass(layout, levels, tiles: np.ndarray, n: int, window):
+    """``_uniform``'s leaves and fix-up when no tile is inside the window: every leaf computed once,
+    the fix-up over all of them (SAMPLER.md section 8, as written there); None when too few leaves
+    lie outside to make up the count. The leaves are computed tile by tile (contiguous rows of the
+    subtree table: the fewest numpy calls, each over long rows), as ``(tile, kappa)`` arrays; leaf
+    order is their transpose (``kappa`` first), taken where an order matters: the points kept, and
+    the reflection's candidates tied at its threshold. ``tiles`` (m, 8): the level-E tiles' rows
+    ``(a, b, c, d, e, f, cfg, rank)``."""
+    x0, y0, x1, y1 = window
+    qx, qy = _leaf_rows(layout, levels)
+    cfg = tiles[:, 6].astype(np.intp)
+    s, m = qx.shape[1], len(cfg)
+    gx, gy = qx[cfg], qy[cfg]
+    a, b, c, d, e, f = tiles[:, :6, None].transpose(1, 0, 2)
+    x = a * gx
+    x += b * gy
+    x += e
+    y = c * gx
+    y += d * gy
+    y += f
+    keep = x >= x0
+    keep &= x < x1
+    keep &= y >= y0
+    keep &= y < y1
+    inside = int(np.count_nonzero(keep))
+    surplus = inside - n
+    if surplus < 0:  # reflect in the leaves nearest outside; ties: the earlier in leaf order first
+        if x.size - inside < -surplus:
+            return None
+        gap = np.maximum(np.maximum(x0 - x, x - x1), np.maximum(y0 - y, y - y1)).ravel()
+        gap[keep.ravel()] = np.inf
+
+        def leaf_order(position):
+            tile, kappa = np.divmod(position, s)
+            return kappa * m + tile
+
+        tile, kappa = np.divmod(_smallest(gap, -surplus, later_first=False, order=leaf_order), s)
+        keep[tile, kappa] = True
+        x[tile, kappa], y[tile, kappa] = _reflect(np.stack((x[tile, kappa], y[tile, kappa])),
+                                                  np.array([[x0], [y0]]), np.array([[x1], [y1]]))
+    kappa, tile = np.nonzero(keep.T)  # in leaf order
+    px, py = x[tile, kappa], y[tile, kappa]
+    if surplus > 0:  # drop the leaves nearest the border; ties: the later in leaf order first
+        depth = np.minimum(np.minimum(px - x0, x1 - px), np.minimum(py - y0, y1 - py))
+        stay = np.ones(len(px), dtype=bool)
+        stay[_smallest(depth, surplus, later_first=True)] = False
+        px, py = px[stay], py[stay]
+    out = np.empty((n, 2))
+    out[:, 0], out[:, 1] = px, py
+    return out
+
+
+
 def _leaves(layout: _Layout, n: int, window, stream):
     """Every leaf point of one realisation at ``n`` leaves per window area that lies in the window,
     in rank order, and the leaves' area: no exact-n correction, so by Campbell's theorem
@@ -127,6 +190,18 @@ def _leaf_table(layout, levels):
         cols = np.flatnonzero(depth == levels)
         tab = layout.tables[("leaves", levels)] = (np.ascontiguousarray(qx[:, cols].T),
                                                    np.ascontiguousarray(qy[:, cols].T))
+    return tab
+
+
+
+def _leaf_rows(layout, levels):
+    """The depth-``levels`` block of ``descendants(levels)``, a configuration's leaves contiguous."""
+    tab = layout.tables.get(("leaf rows", levels))
+    if tab is None:
+        qx, qy, _, depth = layout.descendants(levels)
+        cols = np.flatnonzero(depth == levels)
+        tab = layout.tables[("leaf rows", levels)] = (np.ascontiguousarray(qx[:, cols]),
+                                                      np.ascontiguousarray(qy[:, cols]))
     return tab
 
 
