@@ -54,7 +54,7 @@ def pinwheel_view(table: dict) -> dict:
     ``{child, mirrored, matrix, offset}`` (exact text), each configuration is ``{id, string,
     chirality, mirror, children, frequency}``. ValueError (one line) when the table is no pinwheel
     table this numbering covers: one prototile in Q(i), five children, every reflected string the
-    mirror image of exactly one unreflected one.
+    mirror image of exactly one unreflected one, no row with child maps of its own.
     """
     system = table.get("system") if isinstance(table, dict) else None
     if not isinstance(system, dict) or system.get("field") != _GAUSSIAN:
@@ -78,6 +78,8 @@ def pinwheel_view(table: dict) -> dict:
         child_maps.append({"child": f"c{k + 1}", "mirrored": mirrored,
                            "matrix": [[str(x) for x in row] for row in matrix], "offset": [str(r), str(s)]})
     rows = table["configurations"]
+    if any("child_maps" in r for r in rows):  # children placed off their slots: not this sampler's model
+        raise ValueError("the pinwheel sampler places children by the substitution's maps; a row has its own child_maps")
     by_string = {r["string"]: r for r in rows}
     order = []
     for row in sorted((r for r in rows if r["reflected"] is False), key=lambda r: r["string"]):
