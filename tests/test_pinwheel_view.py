@@ -60,3 +60,12 @@ def test_a_table_the_rule_does_not_fit_is_refused_in_one_line(damage, message):
     with pytest.raises(ValueError, match=message) as error:
         pinwheel_view(table)
     assert "\n" not in str(error.value)
+
+
+def test_the_api_names_a_wrong_table_in_one_line():
+    import pinsym
+
+    with pytest.raises(TypeError, match="table must be a path to a table file or its directory, got 5"):
+        pinsym.load_table(5)
+    with pytest.raises(ValueError, match="the pinwheel sampler needs five children, the table has 4"):
+        pinsym.sample(10, table=ROOT / "tables" / "chair")

@@ -429,6 +429,8 @@ def load_table(path=None, derive: bool = False) -> dict:
         from pinsym.tables.shipped import shipped_file
 
         path = shipped_file(SYSTEM_TABLE)
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"the table must be a path to a table file or its directory, got {shorten(repr(path))}")
     path = table_file(path)
     data = read_file(path)
     if not os.path.lexists(path.parent / SUMS_NAME):  # a dangling link, a loop or a directory is no absence
