@@ -69,8 +69,10 @@ CONVENTIONS = {
            " mirror image",
     "placements": "per placement: offsets[c] as the doubles the sampler uses, and rank_digits[c][k],"
                   " the position of child slot k in configuration c's progressive order",
-    "cases": "window null is the unit square [0,0,1,1]; density null is uniform sampling (exactly n"
-             " points), else the rows of a pixel grid, row 0 on top; points in output order",
+    "cases": "window is the window the case was drawn in (the unit square [0,0,1,1] when none was"
+             " given; for a density given without one, the window it derives, SAMPLER.md section 2);"
+             " density null is uniform sampling (exactly n points), else the rows of a pixel grid, row 0"
+             " on top; points in output order",
     "root": "the first root drawn for the case (SAMPLER.md, Root): start_cfg, direction [co, si],"
             " point [a, b] after the fold, start_map and root_map [a, b, c, d, e, f], the parent"
             " slots in order of drawing, height, root_cfg, root_rank; words: stream words the"

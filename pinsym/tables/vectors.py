@@ -78,21 +78,24 @@ CONVENTIONS = {
             " tile after step j, with configuration children[path[j]] of that tile's"
             " configuration and affine map F o child_maps[path[j]] (F the tile's map, x -> M x + o)",
     "steps": "steps[0] is the start tile itself, steps[j] the tile after j steps: its"
-             " configuration id and its corners A, B, C as exact rationals p/q, in the start"
-             " tile's frame, where the start tile is the prototile A(2,0) B(2,1) C(0,0)",
+             " configuration id and its corners A, B, C as exact rationals p/q in lowest terms (an"
+             " integer without /1), in the start tile's frame, where the start tile is the"
+             " prototile A(2,0) B(2,1) C(0,0)",
     "mirror_ids": "the configuration ids along the same path from the start's mirror"
                   " configuration: the mirror of each id in steps (corners are the same in the"
                   " start tile's frame)",
-    "subtrees": "all 5^depth descendants of the start tile after depth steps: counts[i] of them"
-                " have configuration i, and corner_sum is the exact sum of their corners A, B, C",
+    "subtrees": "all tiles = 5^depth descendants of the start tile after depth steps: counts[i] of"
+                " them have configuration i, and corner_sum.A (B, C) is the exact sum of their corners A"
+                " (B, C), one point per corner",
     "mirrors": "for every configuration: its mirror, and the mirrors of its children in slot"
                " order, which are the children of the mirror",
     "samples": "for placement p of placements.json (samples.placements.sha256), every one of the"
                " 5^depth descendants of the start tile, in slot order (the first path 0,0,...,0,"
                " the last 4,4,...,4), has its point at S(F(offsets[c])), F its map and c its"
                " configuration, S the similarity x -> matrix x + offset placing the start tile;"
-               " optimized offsets are read as exact decimals; points are rounded to"
-               " samples.decimals places and hold to within samples.tolerance",
+               " every offset is read as the exact value of its text (a rational, or a decimal for"
+               " optimized and large-n); points are rounded half to even to samples.decimals places"
+               " and hold to within samples.tolerance",
 }
 SAMPLE_DEPTH = 3
 SAMPLE_DECIMALS = 15
