@@ -27,7 +27,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from pinsym.atomic import Interrupted, atomic_dir, atomic_path, check_output, interrupts_as_exceptions
 from pinsym.cli import main
 from pinsym.exact.text import MAX_DIGITS, exact_number
-from pinsym.geometry.patches import Window, build_patch, check_cost, estimate_cost
+from pinsym.geometry.patches import Window, build_patch, estimate_cost
 
 ROOT = Path(__file__).resolve().parents[1]
 TABLES = ROOT / "tables"

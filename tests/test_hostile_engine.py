@@ -21,7 +21,7 @@ from pinsym.geometry.dissection import check_dissection
 from pinsym.geometry.substitution import NAME_PATTERN, parse_description
 from pinsym.tables.systems import system_table_json, write_system_table
 from pinsym.tilings import description
-from test_hostile import ROOT, TABLES, assert_refused, cli, snapshot, start
+from test_hostile import TABLES, assert_refused, cli, snapshot, start
 
 CHAIR = description("chair")
 

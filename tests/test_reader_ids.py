@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pinsym.geometry.backends import LoudFailure, rank_ids, row_ids, row_keys
-from pinsym.geometry.patches import SEEDS, Window, build_patch
+from pinsym.geometry.patches import Window, build_patch
 from pinsym.geometry import reader
 from pinsym.geometry.reader import GeometryError, _sort_rows, read_patch
 from pinsym.geometry.tiles import ANGLES, FULL_TURN, POINTS
