@@ -68,6 +68,16 @@ def write_system(table, directory: Path) -> Path:
     return path
 
 
+def assert_independent_refusal(name, damage, reason, tmp_path):
+    """``damage`` (which must change it) applied to system ``name``'s table: the independent checker
+    refuses it in one line naming ``reason``, exit 2."""
+    table = system_table(name)
+    damage(table)
+    assert table != system_table(name), "the damage must change the table"
+    code, out, err = run(CHECKERS["proofs/check_table.py"], write_system(table, tmp_path))
+    assert code == 2 and out == "" and err.count("\n") == 1 and reason in err, err
+
+
 def frequency_moved_between_two_configurations(t):  # the sum is kept
     rows = t["configurations"]
     b = next(i for i, row in enumerate(rows) if row["frequency"] != rows[0]["frequency"])
@@ -103,11 +113,7 @@ def test_the_independent_checker_accepts_every_system_table(name):
     (area_factor_changed, "left eigenvector"),
 ], ids=lambda x: getattr(x, "__name__", x))
 def test_the_independent_checker_refuses_a_damaged_system_table(name, damage, reason, tmp_path):
-    table = system_table(name)
-    damage(table)
-    assert table != system_table(name), "the damage must change the table"
-    code, out, err = run(CHECKERS["proofs/check_table.py"], write_system(table, tmp_path))
-    assert code == 2 and out == "" and err.count("\n") == 1 and reason in err, err
+    assert_independent_refusal(name, damage, reason, tmp_path)
 
 
 @pytest.mark.parametrize("name", ["chair", "penrose-p3"])
@@ -142,10 +148,7 @@ def star_frequencies_swapped(t):
     (star_frequencies_swapped, "frequency is not"),
 ], ids=lambda x: getattr(x, "__name__", x))
 def test_the_independent_checker_reads_a_system_table_back_off_its_collars(name, damage, reason, tmp_path):
-    table = system_table(name)
-    damage(table)
-    code, out, err = run(CHECKERS["proofs/check_table.py"], write_system(table, tmp_path))
-    assert code == 2 and out == "" and err.count("\n") == 1 and reason in err, err
+    assert_independent_refusal(name, damage, reason, tmp_path)
 
 
 @pytest.mark.parametrize("name", ["chair", "penrose-p2", "ammann-beenker"])

@@ -51,8 +51,12 @@ def _builds_wheels_offline() -> bool:
         bool(entry_points(group="distutils.commands", name="bdist_wheel"))
 
 
-OFFLINE = ("Could not find a version that satisfies", "No matching distribution", "Failed to establish a new connection",
-           "Temporary failure in name resolution", "Network is unreachable")
+# pip's isolated build fails before pinsym's build runs when it cannot fetch the build backend (no
+# index, no network, a proxy or a firewall: each words it differently); that phase, not the wording,
+# is what makes it the environment's failure rather than pinsym's
+NO_BACKEND = "pip subprocess to install build dependencies did not run successfully"
+OFFLINE = (NO_BACKEND, "Could not find a version that satisfies", "No matching distribution",
+           "Failed to establish a new connection", "Temporary failure in name resolution", "Network is unreachable")
 
 
 def _source(tmp: Path) -> Path:
@@ -81,14 +85,16 @@ def built_wheel(tmp_path_factory) -> Path:
     tmp = tmp_path_factory.mktemp("wheel")
     base = [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", tmp / "dist", _source(tmp)]
     tries = ([[*base, "--no-build-isolation"]] if _builds_wheels_offline() else []) + [base]
+    errors = []
     for argv in tries:
         done = subprocess.run(argv, cwd=tmp, capture_output=True, text=True, timeout=600)
         if done.returncode == 0:
             break
-    else:  # the isolated build failed too: offline is a reason to skip, anything else a failure
+        errors.append(done.stderr)
+    else:  # the isolated build failed too: no backend to fetch is a reason to skip, anything else a failure
         if any(words in done.stderr for words in OFFLINE):
             pytest.skip(f"no wheel can be built here: no bdist_wheel offline and no index ({done.stderr.strip()[-200:]})")
-        raise AssertionError(f"pip wheel exited {done.returncode}:\n{done.stderr[-2000:]}")
+        raise AssertionError("pip wheel failed:\n" + "\n---\n".join(e[-2000:] for e in errors))
     (wheel,) = (tmp / "dist").glob("pinsym-*.whl")
     return wheel
 

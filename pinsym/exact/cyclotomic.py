@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import re
 from fractions import Fraction
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from math import gcd
 
 import numpy as np
@@ -81,8 +81,6 @@ class CyclotomicField:
     def __init__(self, n: int):
         if n not in SUPPORTED:
             raise ValueError(f"field: n must be one of {sorted(SUPPORTED)} (real subfield Q or quadratic), got {n}")
-        from sympy import Rational, cos, expand, pi, sqrt
-
         self.n, self.d = n, SUPPORTED[n]
         poly = _cyclotomic_coefficients(n)
         self.deg = deg = len(poly) - 1
@@ -95,6 +93,18 @@ class CyclotomicField:
         self.powers = np.array(powers, dtype=np.int64)
         self._table = np.array([[powers[(i + j) % n] for j in range(deg)] for i in range(deg)], dtype=np.int64)
         self._conj = np.array([powers[(n - k) % n] for k in range(deg)], dtype=np.int64)
+        self._float = np.array([complex(np.exp(2j * np.pi * k / n)) for k in range(deg)])
+        self.zero = np.zeros(deg, dtype=np.int64)
+        self.one = np.eye(deg, dtype=np.int64)[0]
+
+    @cached_property
+    def _parts(self):
+        """(den, re, im): the power basis's real parts and imaginary parts over sin(2 pi / n), as
+        integer pairs over ``den`` in Q(sqrt d); derived with sympy once, when first needed, so that
+        parsing and arithmetic (what a sampler reading a table does) load no sympy."""
+        from sympy import Rational, cos, expand, pi, sqrt
+
+        n, deg = self.n, self.deg
         c = cos(2 * pi / n)
         cheb = [Rational(0), Rational(1)]  # U_{k-1}(c), k = 0, 1, ...: sin(k t) = sin(t) U_{k-1}(cos t)
         while len(cheb) < deg:
@@ -105,12 +115,20 @@ class CyclotomicField:
         for a, b in re_parts + im_parts:
             den = den * a.denominator // gcd(den, a.denominator)
             den = den * b.denominator // gcd(den, b.denominator)
-        self._den = den
-        self._re = np.array([[int(a * den), int(b * den)] for a, b in re_parts], dtype=np.int64)
-        self._im = np.array([[int(a * den), int(b * den)] for a, b in im_parts], dtype=np.int64)
-        self._float = np.array([complex(np.exp(2j * np.pi * k / n)) for k in range(deg)])
-        self.zero = np.zeros(deg, dtype=np.int64)
-        self.one = np.eye(deg, dtype=np.int64)[0]
+        return (den, np.array([[int(a * den), int(b * den)] for a, b in re_parts], dtype=np.int64),
+                np.array([[int(a * den), int(b * den)] for a, b in im_parts], dtype=np.int64))
+
+    @property
+    def _den(self) -> int:
+        return self._parts[0]
+
+    @property
+    def _re(self) -> np.ndarray:
+        return self._parts[1]
+
+    @property
+    def _im(self) -> np.ndarray:
+        return self._parts[2]
 
     def _split(self, value, root) -> tuple[Fraction, Fraction]:
         b = value.coeff(root) if self.d != 1 else 0

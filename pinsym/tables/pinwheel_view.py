@@ -17,33 +17,22 @@ schema. Child maps become matrices: in Q(i) the number ``p+q*z`` is the point (p
 
 from __future__ import annotations
 
-import re
 from fractions import Fraction
+
+from ..exact.cyclotomic import field
 
 __all__ = ["pinwheel_view", "SYSTEM_TABLE"]
 
 SYSTEM_TABLE = "pinwheel/configurations.json"  # the pinwheel's table, relative to the table directory
 _GAUSSIAN = 4  # the description's field: Q(z), z = exp(2 pi i / 4) = i
-_TERM = re.compile(r"([+-]?)(?:([0-9]+(?:/[0-9]+)?)(?:\*(?=z))?)?(z(?:\^([0-9]+))?)?")
-_POWERS = ((1, 0), (0, 1), (-1, 0), (0, -1))  # z^k = i^k as (re, im)
 
 
 def _point(text, where: str) -> tuple[Fraction, Fraction]:
-    """``p+q*z`` (a polynomial in z = i with rational coefficients, as the tables write it) as (p, q);
-    parsed here, not by the field of :mod:`pinsym.exact.cyclotomic`, so that sampling loads no sympy."""
-    if not isinstance(text, str) or not text or len(text) > 400:
-        raise ValueError(f"{where}: not a number of Q(i) written as a polynomial in z: {text!r:.60}")
-    re_, im, at = Fraction(0), Fraction(0), 0
-    while at < len(text):
-        m = _TERM.match(text, at)
-        if m.end() == at or (at and not m.group(1)) or not (m.group(2) or m.group(3)):
-            raise ValueError(f"{where}: not a number of Q(i) written as a polynomial in z: {text!r:.60}")
-        try:
-            c = Fraction(m.group(2) or 1) * (-1 if m.group(1) == "-" else 1)
-        except ZeroDivisionError:
-            raise ValueError(f"{where}: divides by zero: {text!r:.60}") from None
-        x, y = _POWERS[(int(m.group(4) or 1) if m.group(3) else 0) % 4]
-        re_, im, at = re_ + c * x, im + c * y, m.end()
+    """``p+q*z`` (a polynomial in z = i with rational coefficients, as the tables write it) as (p, q)."""
+    try:
+        re_, im = field(_GAUSSIAN).parse_fractions(text)
+    except ValueError:
+        raise ValueError(f"{where}: not a number of Q(i) written as a polynomial in z: {text!r:.60}") from None
     return re_, im
 
 
